@@ -1,0 +1,103 @@
+"""Euler-angle kinematics, eq (1).
+
+Fossen's zyx convention: x forward, y starboard, z down; eta = [x, y, z, phi, theta, psi].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def rotation_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
+    """J1(eta_2): body-to-NED rotation matrix, eq (1).
+
+    Parameters
+    ----------
+    phi, theta, psi : float
+        Roll, pitch and yaw [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+    """
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    return np.array(
+        [
+            [cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st],
+            [sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf],
+            [-st, ct * sf, ct * cf],
+        ]
+    )
+
+
+@njit(cache=True)
+def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
+    """J2(eta_2): body rates to Euler-angle rates, eq (1). Singular at theta = +-90 deg.
+
+    Parameters
+    ----------
+    phi, theta : float
+        Roll and pitch [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+    """
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, tt = math.cos(theta), math.tan(theta)
+    return np.array([[1.0, sf * tt, cf * tt], [0.0, cf, -sf], [0.0, sf / ct, cf / ct]])
+
+
+def kinematics(eta: np.ndarray) -> np.ndarray:
+    """J(eta): the 6x6 block-diagonal kinematic transformation of eq (1).
+
+    Parameters
+    ----------
+    eta : array_like, shape (6,)
+        [x, y, z, phi, theta, psi] in m and rad.
+
+    Returns
+    -------
+    ndarray, shape (6, 6)
+        eta_dot = J(eta) nu.
+    """
+    eta = np.asarray(eta, dtype=float)
+    J = np.zeros((6, 6))
+    J[:3, :3] = rotation_matrix(eta[3], eta[4], eta[5])
+    J[3:, 3:] = euler_rate_matrix(eta[3], eta[4])
+    return J
+
+
+@njit(cache=True)
+def eta_dot(eta: np.ndarray, nu: np.ndarray, out: np.ndarray) -> None:
+    """Write eta_dot = J(eta) nu, eq (1), into ``out[:6]`` without allocating.
+
+    Parameters
+    ----------
+    eta, nu : ndarray, shape (6,)
+        Pose [m, rad] and body velocities [m/s, rad/s].
+    out : ndarray, shape (>= 6,)
+        Receives the pose derivative.
+    """
+    cf, sf = math.cos(eta[3]), math.sin(eta[3])
+    ct, st = math.cos(eta[4]), math.sin(eta[4])
+    cp, sp = math.cos(eta[5]), math.sin(eta[5])
+    u, v, w, p, q, r = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
+    out[0] = cp * ct * u + (-sp * cf + cp * st * sf) * v + (sp * sf + cp * cf * st) * w
+    out[1] = sp * ct * u + (cp * cf + sf * st * sp) * v + (-cp * sf + st * sp * cf) * w
+    out[2] = -st * u + ct * sf * v + ct * cf * w
+    out[3] = p + (sf * q + cf * r) * st / ct
+    out[4] = cf * q - sf * r
+    out[5] = (sf * q + cf * r) / ct
+
+
+@njit(cache=True)
+def heading_rate(phi: float, theta: float, q: float, r: float) -> float:
+    """psi_dot = (q sin phi + r cos phi) / cos theta, the third row of J2 (eq 1, E-A7)."""
+    return (q * math.sin(phi) + r * math.cos(phi)) / math.cos(theta)

@@ -1,0 +1,114 @@
+"""Savitsky planing forces and the pitching moment, eqs (5)-(13), (64)-(66).
+
+Angles are in radians at the interface; eq (66)'s empirical bracket is evaluated with
+trim and deadrise in degrees, as Savitsky's fit requires (E-B4).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from uph.params.sets import Hull, Planing
+
+
+@njit(cache=True)
+def mean_velocity_ratio(lambda_w: float, tau: float, beta: float) -> float:
+    """V_m / u of eq (66), Savitsky's mean bottom velocity ratio.
+
+    Parameters
+    ----------
+    lambda_w : float
+        Mean wetted length-beam ratio.
+    tau, beta : float
+        Trim and deadrise [rad]; converted to degrees inside the empirical bracket.
+
+    Returns
+    -------
+    float
+        0.97715 for the paper's hull (0.99964 if radians were fed by mistake).
+    """
+    tau_deg = math.degrees(tau)
+    beta_deg = math.degrees(beta)
+    cl0 = 0.012 * math.sqrt(lambda_w) * tau_deg**1.1
+    cl_beta = cl0 - 0.0065 * beta_deg * cl0**0.6
+    return math.sqrt(1.0 - cl_beta / (lambda_w * math.cos(tau)))
+
+
+@njit(cache=True)
+def friction_drag(v_m: float, rho: float, A_w: float, C_f: float) -> float:
+    """D_f = 1/2 rho V_m |V_m| A_w C_f [N], eq (65), signed so it opposes reversing."""
+    return 0.5 * rho * v_m * abs(v_m) * A_w * C_f
+
+
+@njit(cache=True)
+def normal_force_simple(weight: float, tau: float) -> float:
+    """N = Delta / cos(tau) [N], eq (5)."""
+    return weight / math.cos(tau)
+
+
+@njit(cache=True)
+def normal_force(weight: float, tau: float, epsilon: float) -> float:
+    """N = Delta [1 - sin(tau) sin(tau + eps)] / cos(tau) [N], eq (10)."""
+    return weight * (1.0 - math.sin(tau) * math.sin(tau + epsilon)) / math.cos(tau)
+
+
+@njit(cache=True)
+def thrust_required(weight: float, tau: float, d_f: float) -> float:
+    """T = Delta sin(tau) + D_f [N], eq (11) with cos(eps) = 1."""
+    return weight * math.sin(tau) + d_f
+
+
+@njit(cache=True)
+def total_moment(weight: float, tau: float, epsilon: float, a: float, c: float, f: float,
+                 d_f: float) -> float:
+    """M_tot, Savitsky's bow-down-positive moment about the CG [N m], eq (12).
+
+    ``a - f`` multiplies D_f; eq (13) prints ``alpha - f`` by mistake (E-B5).
+    """
+    static = c / math.cos(tau) * (1.0 - math.sin(tau) * math.sin(tau + epsilon)) - f * math.sin(tau)
+    return weight * static + d_f * (a - f)
+
+
+@njit(cache=True)
+def pitching_moment_at(u: float, weight: float, vm_ratio: float, rho: float, A_w: float,
+                       C_f: float, tau: float, epsilon: float, a: float, c: float,
+                       f: float) -> float:
+    """D_q = -M_tot [N m] at surge speed u, eqs (13), (65), (66); Fossen sign, bow up > 0."""
+    d_f = friction_drag(vm_ratio * u, rho, A_w, C_f)
+    return -total_moment(weight, tau, epsilon, a, c, f, d_f)
+
+
+@njit(cache=True)
+def surge_resistance(u: float, R_1: float, R_0: float, u_blend: float) -> float:
+    """R(u) [N], eq (64) read as a resistance magnitude in m/s (E-B3).
+
+    R = R_1 u - R_0 for u >= u_blend; below, the straight line through zero that meets it
+    at u_blend, so the boat at rest feels no force and reversing is resisted.
+    """
+    if u >= u_blend:
+        return R_1 * u - R_0
+    return (R_1 - R_0 / u_blend) * u
+
+
+def _planing(hull: Hull) -> Planing:
+    if hull.planing is None:
+        raise ValueError("hull has no planing data; use uph.params.load(...).hull")
+    return hull.planing
+
+
+def pitching_moment(hull: Hull, u: float) -> float:
+    """D_q [N m] at surge speed u [m/s], eq (13), for a hull from :func:`uph.params.load`.
+
+    Examples
+    --------
+    >>> import uph
+    >>> round(uph.model.pitching_moment(uph.params.load("paper").hull, 7.717), 1)
+    -235.6
+    """
+    pl = _planing(hull)
+    return pitching_moment_at(  # type: ignore[no-any-return]
+        float(u), hull.m * pl.g, mean_velocity_ratio(pl.lambda_w, pl.tau, pl.beta), pl.rho,
+        pl.A_w, pl.C_f, pl.tau, pl.epsilon, pl.a, pl.c, pl.f,
+    )

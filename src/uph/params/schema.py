@@ -1,0 +1,185 @@
+"""The parameter schema: every key, its SI unit, its allowed range and its meaning.
+
+One table serves validation, ``uph list`` and the override machinery, so a key's
+range is written once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+_ALTERNATIVE_UNITS = {"rad": ("deg",), "rad/s": ("deg/s",), "m/s": ("kn",), "1": ("", "-")}
+
+
+@dataclass(frozen=True)
+class Spec:
+    """Schema entry of one numeric parameter.
+
+    Parameters
+    ----------
+    si : str
+        SI unit of the stored value.
+    lo, hi : float
+        Allowed range in SI units.
+    lo_open, hi_open : bool
+        Whether the bound itself is excluded.
+    doc : str
+        One-line meaning.
+    """
+
+    si: str
+    lo: float = -math.inf
+    hi: float = math.inf
+    lo_open: bool = False
+    hi_open: bool = False
+    doc: str = ""
+
+    def accepts_unit(self, unit: str) -> bool:
+        """Whether a file may give this value in ``unit``."""
+        return unit == self.si or unit in _ALTERNATIVE_UNITS.get(self.si, ())
+
+    def contains(self, x: float) -> bool:
+        """Whether the SI value ``x`` lies in the allowed range."""
+        if not math.isfinite(x):
+            return False
+        lo_ok = x > self.lo if self.lo_open else x >= self.lo
+        hi_ok = x < self.hi if self.hi_open else x <= self.hi
+        return lo_ok and hi_ok
+
+    def range_text(self, unit: str, factor: float) -> str:
+        """The allowed range, written in the file's unit."""
+        lo = "-inf" if self.lo == -math.inf else f"{self.lo / factor:.6g}"
+        hi = "inf" if self.hi == math.inf else f"{self.hi / factor:.6g}"
+        left = "(" if self.lo_open or self.lo == -math.inf else "["
+        right = ")" if self.hi_open or self.hi == math.inf else "]"
+        u = f" {unit}" if unit not in ("", "1", "-") else ""
+        return f"{left}{lo}, {hi}{right}{u}"
+
+
+POS = {"lo": 0.0, "lo_open": True}
+NONNEG = {"lo": 0.0}
+HALF_PI = math.pi / 2
+
+SCHEMA: dict[str, dict[str, Spec]] = {
+    "hull": {
+        "m": Spec("kg", **POS, doc="rigid-body mass"),
+        "I_x": Spec("kg m^2", **POS, doc="roll inertia about the CG"),
+        "I_y": Spec("kg m^2", **POS, doc="pitch inertia about the CG"),
+        "I_z": Spec("kg m^2", **POS, doc="yaw inertia about the CG"),
+        "I_xy": Spec("kg m^2", doc="product of inertia about the CG"),
+        "I_xz": Spec("kg m^2", doc="product of inertia about the CG"),
+        "I_yz": Spec("kg m^2", doc="product of inertia about the CG"),
+        "x_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, forward"),
+        "y_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, starboard"),
+        "z_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, down"),
+    },
+    "planing": {
+        "rho": Spec("kg/m^3", **POS, doc="water density"),
+        "g": Spec("m/s^2", **POS, doc="gravitational acceleration"),
+        "C_f": Spec("1", **POS, hi=2.0, doc="friction drag coefficient, eq (65)"),
+        "A_w": Spec("m^2", **POS, doc="wetted surface, eq (65)"),
+        "b": Spec("m", **POS, doc="chine width"),
+        "lambda_w": Spec("1", **POS, doc="mean wetted length-beam ratio, eq (66)"),
+        "tau": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True, doc="trim angle"),
+        "epsilon": Spec("rad", lo=-HALF_PI, hi=HALF_PI, lo_open=True, hi_open=True,
+                        doc="thrust line angle to the keel"),
+        "beta": Spec("rad", lo=0.0, hi=HALF_PI, hi_open=True, doc="deadrise angle"),
+        "a": Spec("m", doc="lever arm of D_f about the CG, eq (12)"),
+        "c": Spec("m", doc="lever arm of N about the CG, eq (12)"),
+        "f": Spec("m", doc="lever arm of T about the CG, eq (12)"),
+    },
+    "resistance": {
+        "R_1": Spec("N s/m", **NONNEG, doc="slope of the surge resistance, eq (64)"),
+        "R_0": Spec("N", doc="offset of the surge resistance, eq (64): R = R_1 u - R_0"),
+        "u_blend": Spec("m/s", **POS, doc="below this speed R is linear through zero"),
+    },
+    "added_mass": {
+        f"A_{i}{i}": Spec("kg" if i <= 3 else "kg m^2", **NONNEG,
+                          doc=f"added mass/inertia, DOF {i}") for i in range(1, 7)
+    },
+    "damping": {
+        f"D_{i}{i}": Spec("N s/m" if i <= 3 else "N m s/rad", **NONNEG,
+                          doc=f"linear damping, DOF {i}") for i in range(1, 7)
+    },
+    "restoring": {
+        "K_33": Spec("N/m", **NONNEG, doc="heave restoring stiffness"),
+        "K_44": Spec("N m/rad", **NONNEG, doc="roll restoring stiffness"),
+        "K_55": Spec("N m/rad", **NONNEG, doc="pitch restoring stiffness"),
+    },
+    "rudder": {
+        "t_d": Spec("s", **POS, hi=60.0, doc="first-order lag time constant, eq (41)-(43)"),
+        "rate_max": Spec("rad/s", **POS, doc="slew-rate limit"),
+        "delta_max": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
+                          doc="rudder angle limit"),
+        "x_delta": Spec("m", **POS, doc="moment arm of the vectored thrust, eq (39)"),
+    },
+    "thrust": {
+        "min": Spec("N", doc="lowest thrust the propeller gives"),
+        "max": Spec("N", **POS, doc="highest thrust the propeller gives"),
+    },
+    "disturbance": {
+        "pitch_coupling": Spec("1", lo=0.0, hi=1.0,
+                               doc="fraction of D_q applied to the pitch DOF"),
+        "heading_coupling": Spec("1", **NONNEG,
+                                 doc="kappa_c: yaw moment injected per N m of D_q change"),
+    },
+    "controller": {
+        "c_u1": Spec("1/s", **POS, doc="surge reaching gain, eq (30)"),
+        "c_u2": Spec("1", **POS, doc="surge reaching gain on sig^1/2, eq (30)"),
+        "c_u3": Spec("m/s^2", **POS, doc="surge robust gain, eq (31)"),
+        "k_u1": Spec("1/s", **POS, doc="surge surface gain, eq (27)"),
+        "k_u2": Spec("1", **POS, doc="surge surface gain on sig^1/2, eq (27)"),
+        "eps_u": Spec("1", lo=0.0, hi=1.0, lo_open=True, doc="surge boundary layer, eq (31)"),
+        "T_cu": Spec("s", **POS, doc="surge predefined time, eq (32)"),
+        "p_u": Spec("1", lo=0.0, hi=1.0, lo_open=True, doc="surge predefined-time exponent"),
+        "gamma_u": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                        doc="surge predefined-time power (Table 4)"),
+        "c_r1": Spec("1/s", **POS, doc="heading reaching gain, eq (51)"),
+        "c_r2": Spec("1", **POS, doc="heading reaching gain on sig^1/2, eq (51)"),
+        "c_r3": Spec("1", **POS, doc="heading robust gain, eq (52)"),
+        "c_r4": Spec("1", **NONNEG, doc="prescribed-performance gain, eq (62); 0 switches it off"),
+        "kappa_r": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
+                        doc="funnel transformation scale, eq (23)"),
+        "k_r1": Spec("1", **POS, doc="heading surface gain on sig^alpha_1(e), eq (47)"),
+        "k_r2": Spec("1", **POS, doc="heading surface gain on sig^alpha_2(de), eq (47)"),
+        "eps_r": Spec("1", lo=0.0, hi=1.0, lo_open=True, doc="heading boundary layer, eq (52)"),
+        "alpha_1": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                        doc="exponent on e, eq (47); must equal alpha_2/(2-alpha_2), eq (48)"),
+        "alpha_2": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                        doc="exponent on de/dt, eq (47)"),
+        "T_cr": Spec("s", **POS, doc="heading predefined time, eq (53)"),
+        "p_r": Spec("1", lo=0.0, hi=1.0, lo_open=True, doc="heading predefined-time exponent"),
+        "gamma_r": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                        doc="heading predefined-time power (Table 4)"),
+        "rho_0": Spec("rad", **POS, hi=math.pi, doc="initial funnel half-width, eq (20)"),
+        "rho_ss": Spec("rad", **POS, hi=math.pi, doc="final funnel half-width, eq (20)"),
+        "a_r": Spec("1/s", **POS, doc="funnel decay rate, eq (20)"),
+        "zeta_max": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                         doc="clip of e/rho before tan, keeps zeta inside the funnel"),
+        "P_min": Spec("N", **POS, doc="floor of P_u in the heading gain"),
+        "eps0": Spec("1", **POS, hi=0.1, doc="C1 regularisation width of sig^alpha"),
+        "rate_hz": Spec("Hz", **POS, hi=1e5, doc="controller sample rate (zero-order hold)"),
+    },
+    "limits": {
+        "tilt_max": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
+                         doc="|roll| or |pitch| beyond this is divergence"),
+    },
+}
+
+CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
+    "controller": {"gamma_rule": ("table", "theory")},
+}
+"""String-valued keys and their allowed values."""
+
+CHOICE_DOCS = {
+    "controller.gamma_rule": "gamma from Table 4 ('table') or gamma = 1 - 2p as the proof needs "
+    "('theory')",
+}
+
+
+def all_keys() -> list[str]:
+    """Every dotted key, numeric and string, in schema order."""
+    keys = [f"{s}.{k}" for s, d in SCHEMA.items() for k in d]
+    keys += [f"{s}.{k}" for s, d in CHOICES.items() for k in d]
+    return keys
