@@ -1,7 +1,16 @@
-"""uph: simulation and sliding-mode control of unmanned planing hulls."""
+"""uph: simulation and sliding-mode control of unmanned planing hulls.
 
-from uph import errors, params, units
+>>> import uph
+>>> p = uph.params.load("paper")
+>>> ds = uph.simulate("paper-step", controller="tsmc-2nd", model="paper", duration=1.0)
+>>> float(ds.u[-1]) > 0
+True
+"""
 
 __version__ = "0.1.0"
 
-__all__ = ["__version__", "errors", "params", "units"]
+from uph import control, errors, model, params, scenarios, sim, units  # noqa: E402
+from uph.sim import simulate  # noqa: E402
+
+__all__ = ["__version__", "control", "errors", "model", "params", "scenarios", "sim",
+           "simulate", "units"]

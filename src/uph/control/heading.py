@@ -1,0 +1,100 @@
+"""Heading laws: TSMC_1st (E-F10), TSMC_2nd (60), PTSMC_2nd (50) and P&PTSMC_2nd (61)-(62).
+
+Error convention (46): e = psi_d - psi, so a positive rudder angle (yaw moment to starboard)
+reduces a positive error. Every sign below follows from sigma' = -(reaching terms) with that
+convention; the printed (51) has three sign errors (E-F6) and (62) the wrong sign (E-F9).
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from uph.control.terms import (
+    boundary_layer,
+    funnel,
+    funnel_transform,
+    normalised_error,
+    predefined_time_term,
+    sig,
+    sig_reg,
+    sig_reg_prime,
+)
+
+
+@njit(cache=True)
+def second_order_surface(e: float, de: float, dde: float, k_r1: float, k_r2: float,
+                         alpha_1: float, alpha_2: float, eps0: float) -> float:
+    """sigma_r = e'' + k_r2 sig^alpha_2(e') + k_r1 sig^alpha_1(e), eq (47), C1-regularised."""
+    return dde + k_r2 * sig_reg(de, alpha_2, eps0) + k_r1 * sig_reg(e, alpha_1, eps0)
+
+
+@njit(cache=True)
+def second_order_equivalent(sigma: float, e: float, de: float, dde: float,
+                            psi_d_dddot: float, F_r: float, c_r1: float, c_r2: float,
+                            k_r1: float, k_r2: float, alpha_1: float, alpha_2: float,
+                            eps0: float) -> float:
+    """u_req of eq (51), corrected (E-F5, E-F6) [rad/s^3].
+
+    u_req = c_r1 s + c_r2 sig^1/2(s) + psi_d''' + k_r2 s'_a2(e') e'' + k_r1 s'_a1(e) e' - F_r,
+    so that with u_r = t_d I_z/(x_delta P_u) u_req, sigma' = -c_r1 s - c_r2 sig^1/2(s) - d_r'.
+    """
+    return (c_r1 * sigma + c_r2 * sig(sigma, 0.5) + psi_d_dddot
+            + k_r2 * sig_reg_prime(de, alpha_2, eps0) * dde
+            + k_r1 * sig_reg_prime(e, alpha_1, eps0) * de - F_r)
+
+
+@njit(cache=True)
+def lag_drift(delta: float, b: float, t_d: float) -> float:
+    """F_r of eq (45) at the CG origin with the q and jerk terms dropped: -(b / t_d) delta.
+
+    ``b = x_delta P_u / I_z`` [1/s^2] is the rudder's yaw-acceleration gain.
+    """
+    return -(b / t_d) * delta
+
+
+@njit(cache=True)
+def prescribed_term(sigma: float, e: float, t: float, c_r4: float, rho_0: float,
+                    rho_ss: float, a_r: float, kappa_r: float, zeta_max: float
+                    ) -> tuple[float, float, float]:
+    """u_rpr = +c_r4 |Lambda| (sigma + sig^1/2(sigma)), eq (62) with the sign of its proof.
+
+    The printed -c_r4 Lambda (...) is destabilising whenever e and sigma share a sign (E-F9).
+
+    Returns
+    -------
+    (u_rpr, rho, Lambda)
+    """
+    rho = funnel(t, rho_0, rho_ss, a_r)
+    lam = funnel_transform(normalised_error(e, rho, zeta_max), kappa_r)
+    return c_r4 * abs(lam) * (sigma + sig(sigma, 0.5)), rho, lam
+
+
+@njit(cache=True)
+def robust_term(sigma: float, c_r3: float, eps_r: float) -> float:
+    """u_rrob = c_r3 sigma / (|sigma| + eps_r), eq (52)."""
+    return c_r3 * boundary_layer(sigma, eps_r)
+
+
+@njit(cache=True)
+def heading_predefined_term(sigma: float, p_r: float, T_cr: float, gamma_r: float) -> float:
+    """u_rpt of eq (53)."""
+    return predefined_time_term(sigma, p_r, T_cr, gamma_r)
+
+
+@njit(cache=True)
+def first_order_surface(e: float, de: float, k_r2: float, alpha_2: float, eps0: float) -> float:
+    """sigma_1 = e' + k_r2 sig^alpha_2(e): the TSMC_1st surface (E-F10, not in the paper)."""
+    return de + k_r2 * sig_reg(e, alpha_2, eps0)
+
+
+@njit(cache=True)
+def first_order_acceleration(sigma1: float, e: float, de: float, psi_d_ddot: float, f_r: float,
+                             c_r1: float, c_r2: float, c_r3: float, k_r2: float,
+                             alpha_2: float, eps_r: float, eps0: float) -> float:
+    """Yaw acceleration TSMC_1st asks of the rudder, designed on (39) ignoring the lag.
+
+    c_r1 s + c_r2 sig^1/2(s) + psi_d'' - f_r + k_r2 s'_a2(e) e' + c_r3 s/(|s| + eps_r);
+    the rudder command is this divided by b = x_delta P_u / I_z.
+    """
+    return (c_r1 * sigma1 + c_r2 * sig(sigma1, 0.5) + psi_d_ddot - f_r
+            + k_r2 * sig_reg_prime(e, alpha_2, eps0) * de + c_r3 * boundary_layer(sigma1, eps_r))

@@ -1,0 +1,41 @@
+"""Surge-speed laws: TSMC (38) and PTSMC (29)-(32) on the integral surface (27)."""
+
+from __future__ import annotations
+
+from numba import njit
+
+from uph.control.terms import boundary_layer, predefined_time_term, sig
+
+
+@njit(cache=True)
+def surge_integrand(e_u: float, k_u1: float, k_u2: float) -> float:
+    """k_u1 e_u + k_u2 sig^1/2(e_u), the integrand of the surface (27)."""
+    return k_u1 * e_u + k_u2 * sig(e_u, 0.5)
+
+
+@njit(cache=True)
+def surge_coupling(v: float, w: float, p: float, q: float, r: float, x_g: float, y_g: float,
+                   z_g: float) -> float:
+    """f_u of eq (26) without the r_dot and q_dot terms (left to d_u, E-E2) [m/s^2].
+
+    f_u = -[-v r + w q - x_g (q^2 + r^2) + y_g p q + z_g p r]; v r - w q at the CG.
+    """
+    return -(-v * r + w * q - x_g * (q * q + r * r) + y_g * p * q + z_g * p * r)
+
+
+@njit(cache=True)
+def surge_law(sigma_u: float, e_u: float, ud_dot: float, f_u: float, c_u1: float, c_u2: float,
+              c_u3: float, k_u1: float, k_u2: float, eps_u: float, use_pt: float, p_u: float,
+              T_cu: float, gamma_u: float) -> tuple[float, float, float]:
+    """The three acceleration terms of the surge law, eqs (30)-(32) [m/s^2].
+
+    Returns
+    -------
+    (u_ueq, u_urob, u_upt)
+        The thrust is m (u_ueq + u_urob + u_upt), eq (29); TSMC (38) has ``use_pt = 0``.
+    """
+    u_eq = (c_u1 * sigma_u + c_u2 * sig(sigma_u, 0.5) + ud_dot - f_u
+            + surge_integrand(e_u, k_u1, k_u2))
+    u_rob = c_u3 * boundary_layer(sigma_u, eps_u)
+    u_pt = use_pt * predefined_time_term(sigma_u, p_u, T_cu, gamma_u)
+    return u_eq, u_rob, u_pt

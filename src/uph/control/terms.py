@@ -1,0 +1,98 @@
+"""Building blocks of the sliding-mode laws: sig^a, boundary layer, predefined-time term,
+performance funnel (eqs (18)-(23), (31)-(32), (52)-(53))."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True)
+def sig(x: float, a: float) -> float:
+    """sig^a(x) = |x|^a sign(x) (defined in the notes, E-E5; the paper never defines it)."""
+    if x > 0.0:
+        return x**a
+    if x < 0.0:
+        return -((-x) ** a)
+    return 0.0
+
+
+@njit(cache=True)
+def sig_reg(x: float, a: float, eps0: float) -> float:
+    """C1-regularised sig^a (E-F7a).
+
+    sig^a(x) for |x| >= eps0, and l1 x + l2 sig^2(x) inside, with
+    l1 = (2 - a) eps0^(a-1) and l2 = (a - 1) eps0^(a-2), which match value and slope at
+    |x| = eps0, so the slope stays finite at 0 (it is l1) instead of blowing up.
+    """
+    ax = abs(x)
+    if ax >= eps0:
+        return sig(x, a)
+    l1 = (2.0 - a) * eps0 ** (a - 1.0)
+    l2 = (a - 1.0) * eps0 ** (a - 2.0)
+    return l1 * x + l2 * x * ax
+
+
+@njit(cache=True)
+def sig_reg_prime(x: float, a: float, eps0: float) -> float:
+    """Exact derivative of :func:`sig_reg`: a |x|^(a-1) outside, l1 + 2 l2 |x| inside.
+
+    Replaces the singular factor a |e|^(a-1) of eqs (49) and (51) (where the paper also
+    prints the exponent as 1 - a, E-F5).
+    """
+    ax = abs(x)
+    if ax >= eps0:
+        return a * ax ** (a - 1.0)
+    l1 = (2.0 - a) * eps0 ** (a - 1.0)
+    l2 = (a - 1.0) * eps0 ** (a - 2.0)
+    return l1 + 2.0 * l2 * ax
+
+
+@njit(cache=True)
+def boundary_layer(s: float, eps: float) -> float:
+    """s / (|s| + eps), the smoothed switch of eqs (31), (52)."""
+    return s / (abs(s) + eps)
+
+
+@njit(cache=True)
+def predefined_time_function(x: float, p: float, T_c: float) -> float:
+    """phi_p(x; T_c) = exp(|x|^p) |x|^(1-p) sign(x) / (p T_c), eq (18) corrected (E-D2).
+
+    The printed form lacks sign(x) and |x| (x^p is complex for x < 0). Then x' = -phi_p
+    reaches 0 at T(x0) = T_c (1 - exp(-|x0|^p)) < T_c from any x0.
+    """
+    ax = abs(x)
+    if ax == 0.0:
+        return 0.0
+    return math.exp(min(ax**p, 700.0)) * sig(x, 1.0 - p) / (p * T_c)
+
+
+@njit(cache=True)
+def predefined_time_term(s: float, p: float, T_c: float, gamma: float) -> float:
+    """exp(V^p) sig^gamma(s) / ((sqrt 2)^(gamma+1) p T_c), V = s^2/2, eqs (32) and (53).
+
+    Alone it gives V' <= -exp(V^p) V^((gamma+1)/2) / (p T_c) (the (sqrt 2) cancels exactly,
+    E-D6), so s settles within T_c Gamma((1 - beta)/p), beta = (gamma+1)/2 (E-D5).
+    """
+    v = 0.5 * s * s
+    return math.exp(min(v**p, 700.0)) * sig(s, gamma) / (math.sqrt(2.0) ** (gamma + 1.0) * p * T_c)
+
+
+@njit(cache=True)
+def funnel(t: float, rho_0: float, rho_ss: float, a_r: float) -> float:
+    """rho(t) = (rho_0 - rho_ss) exp(-a_r t) + rho_ss, the performance funnel, eq (20)."""
+    return (rho_0 - rho_ss) * math.exp(-a_r * t) + rho_ss
+
+
+@njit(cache=True)
+def normalised_error(e: float, rho: float, zeta_max: float) -> float:
+    """zeta = e / rho, eq (22), clipped to +-zeta_max so it stays strictly inside (E-D3)."""
+    z = e / rho
+    return min(max(z, -zeta_max), zeta_max)
+
+
+@njit(cache=True)
+def funnel_transform(zeta: float, kappa: float) -> float:
+    """Lambda = tan(kappa zeta), eq (23), 0 < kappa < pi/2 (kappa = 50 deg, E-D4). Signed."""
+    return math.tan(kappa * zeta)
