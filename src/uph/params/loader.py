@@ -106,7 +106,8 @@ def _read_entries(name_or_path: str | Path, depth: int) -> tuple[dict[str, Entry
     missing = [k for k in all_keys() if k not in entries]
     if missing:
         raise ParameterError(f"{name}: missing parameter '{missing[0]}'")
-    return entries, str(meta.get("name", name))
+    default_name = Path(name).stem if name.endswith(".toml") else name
+    return entries, str(meta.get("name", default_name))
 
 
 def _read_text(name_or_path: str | Path) -> tuple[str, str]:
@@ -120,7 +121,7 @@ def _read_text(name_or_path: str | Path) -> tuple[str, str]:
             "or a .toml file"
         )
     try:
-        return path.read_text(encoding="utf-8"), path.stem
+        return path.read_text(encoding="utf-8"), str(path)
     except OSError as exc:
         raise ParameterError(f"parameter file '{path}': cannot be read ({exc.strerror})") from None
 

@@ -223,7 +223,9 @@ class Params:
 
     def to_dict(self) -> dict[str, dict[str, float | str]]:
         """Nested plain dict of SI values (what results store as JSON)."""
-        return {s: dataclasses.asdict(getattr(self, s)) for s in SECTIONS}
+        out = {s: dataclasses.asdict(getattr(self, s)) for s in SECTIONS}
+        out["hull"].pop("planing", None)  # a copy of [planing], not a hull value
+        return out
 
 
 def _check_schema_matches() -> None:

@@ -126,6 +126,13 @@ SCENARIOS: dict[str, Scenario] = {
             notes=("step times assumed 0/20/40/60 s (E-G4)",),
         ),
         Scenario(
+            "rudder-step", 1,
+            "Actuator test: rudder commanded to 30 deg at t = 0, no thrust, 10 s (Fig. 5).",
+            duration_s=10.0, surge_steps=((0.0, 0.0),),
+            schedule=((0.0, 0.0, 30.0 * DEG),), default_controller="open-loop",
+            paper_section="4",
+        ),
+        Scenario(
             "straight-run", 1,
             "Open loop: constant 200 N thrust, rudder amidships, 60 s.",
             duration_s=60.0, surge_steps=((0.0, 15.0 * KNOT),),

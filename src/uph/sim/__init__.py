@@ -1,8 +1,8 @@
 """Fixed-step simulation: RK4, zero-order-hold controller ticks, compiled loop, logs."""
 
-from uph.sim.integrators import rk4_step
+from uph.sim.integrators import integrate_plant, rk4_step
 from uph.sim.loop import run_loop
 from uph.sim.simulate import DT_MAX, MODELS, resolve_params, simulate, to_dataset
 
-__all__ = ["DT_MAX", "MODELS", "resolve_params", "rk4_step", "run_loop", "simulate",
+__all__ = ["DT_MAX", "MODELS", "integrate_plant", "resolve_params", "rk4_step", "run_loop", "simulate",
            "to_dataset"]

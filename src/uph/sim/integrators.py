@@ -36,3 +36,46 @@ def rk4_step(x: np.ndarray, dt: float, thrust: float, rudder_cmd: float, disturb
 def new_scratch() -> np.ndarray:
     """Scratch space for :func:`rk4_step`."""
     return np.zeros((6, 18))
+
+
+@njit(cache=True)
+def _integrate(x: np.ndarray, dt: float, n_steps: int, thrust: float, rudder_cmd: float,
+               disturbance: float, pc: PlantConstants, out: np.ndarray, every: int) -> None:
+    scratch = np.zeros((6, 18))
+    j = 0
+    for k in range(n_steps + 1):
+        if k % every == 0:
+            out[j, :] = x
+            j += 1
+        if k == n_steps:
+            break
+        rk4_step(x, dt, thrust, rudder_cmd, disturbance, pc, scratch)
+
+
+def integrate_plant(x0: np.ndarray, pc: PlantConstants, dt: float, n_steps: int,
+                    thrust: float = 0.0, rudder_cmd: float = 0.0, disturbance: bool = False,
+                    every: int = 1) -> np.ndarray:
+    """Integrate the open-loop plant from ``x0`` with constant inputs (RK4, step ``dt``).
+
+    Parameters
+    ----------
+    x0 : array_like, shape (13,)
+    pc : PlantConstants
+        From :func:`uph.model.plant_constants`.
+    dt : float
+    n_steps : int
+    thrust, rudder_cmd : float
+        Held inputs [N], [rad] (thrust is applied as given, unlimited).
+    disturbance : bool
+    every : int
+        Keep every ``every``-th state.
+
+    Returns
+    -------
+    ndarray, shape (n_steps // every + 1, 13)
+        States at t = 0, every*dt, ...
+    """
+    x = np.array(x0, dtype=float)
+    out = np.zeros((n_steps // every + 1, x.shape[0]))
+    _integrate(x, dt, n_steps, thrust, rudder_cmd, float(disturbance), pc, out, every)
+    return out

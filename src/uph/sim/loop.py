@@ -56,7 +56,7 @@ def _log(i: int, t: float, x: np.ndarray, thrust: float, cmd: np.ndarray, ref: n
     log_aux[i, 3] = t
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_loop(x: np.ndarray, pc: PlantConstants, cc: ControllerConstants,
              rc: ReferenceConstants, disturbance: float, dt: float, n_steps: int,
              ctrl_every: int, log_every: int, log_x: np.ndarray, log_cmd: np.ndarray,

@@ -1,0 +1,197 @@
+"""The paper's claims, each measured from the runs and given a status by a stated rule.
+
+Nothing here is hard-coded to pass: ``measured`` comes from the metrics of the runs, and
+``status`` from comparing it with the paper's value under the tolerance in ``note``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from uph.units import DEG
+
+RunKey = tuple[str, str, str]
+"""(scenario, controller, model)."""
+
+REPRODUCED, PARTIAL, NOT_REPRODUCED, NOT_RUN = "reproduced", "partial", "not-reproduced", "not-run"
+
+
+def _claim(cid: str, paper: float | None, measured: float | None, model: str, status: str,
+           note: str) -> dict[str, Any]:
+    return {"id": cid, "paper": paper,
+            "measured": None if measured is None or not math.isfinite(measured)
+            else float(f"{measured:.6g}"),
+            "model": model, "status": status, "note": note}
+
+
+def _ratio_status(measured: float, paper: float, tol: float) -> str:
+    if abs(measured - paper) <= tol:
+        return REPRODUCED
+    return PARTIAL if measured < 1.0 else NOT_REPRODUCED
+
+
+def reach_time(ds: xr.Dataset, var: str, fraction: float = 0.01) -> float | None:
+    """First time |var| falls below ``fraction`` of its initial magnitude (E-D8 tolerance)."""
+    y = np.abs(ds[var].values)
+    if y[0] == 0.0:
+        return 0.0
+    below = np.nonzero(y <= fraction * y[0])[0]
+    return float(ds.time.values[below[0]]) if below.size else None
+
+
+def rise_time(ds: xr.Dataset, var: str, target: float, fraction: float = 0.98) -> float | None:
+    """First time ``var`` reaches ``fraction`` of ``target`` (linear interpolation)."""
+    t, y = ds.time.values, ds[var].values
+    idx = np.nonzero(y >= fraction * target)[0]
+    if not idx.size:
+        return None
+    i = int(idx[0])
+    if i == 0:
+        return float(t[0])
+    y0, y1 = y[i - 1], y[i]
+    return float(t[i - 1] + (fraction * target - y0) / (y1 - y0) * (t[i] - t[i - 1]))
+
+
+def tail_max_abs_deg(ds: xr.Dataset, var: str, seconds: float) -> float:
+    """max |var| [deg] over the last ``seconds`` of the run."""
+    t = ds.time.values
+    return float(np.degrees(np.abs(ds[var].values[t >= t[-1] - seconds]).max()))
+
+
+def evaluate_claims(metrics: Mapping[RunKey, dict | None], runs: Mapping[RunKey, xr.Dataset],
+                    models: tuple[str, ...]) -> list[dict[str, Any]]:
+    """Every claim, for every model, computed from per-run metrics and Datasets.
+
+    Parameters
+    ----------
+    metrics : mapping (scenario, controller, model) -> metrics dict (None if the run diverged)
+    runs : mapping (scenario, controller, model) -> Dataset (absent if the run diverged)
+    models : model ids to evaluate
+    """
+    out: list[dict[str, Any]] = []
+    for model in models:
+        out.extend(_claims_for(model, metrics, runs))
+    return out
+
+
+def _get(metrics: Mapping[RunKey, dict | None], *key: str) -> dict | None:
+    return metrics.get((key[0], key[1], key[2]))
+
+
+def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
+                runs: Mapping[RunKey, xr.Dataset]) -> list[dict[str, Any]]:
+    c: list[dict[str, Any]] = []
+    pt = _get(metrics, "paper-porpoising", "ptsmc-2nd", model)
+    pp = _get(metrics, "paper-porpoising", "pptsmc-2nd", model)
+    t2 = _get(metrics, "paper-porpoising", "tsmc-2nd", model)
+
+    # Table 5
+    if pt and pp:
+        r = pp["heading"]["itae_deg_s"] / pt["heading"]["itae_deg_s"]
+        c.append(_claim("table5-itae-ratio", 0.78, r, model, _ratio_status(r, 0.78, 0.1),
+                        "ITAE(P&PTSMC_2nd)/ITAE(PTSMC_2nd), paper-porpoising; reproduced within "
+                        "+-0.1, partial if below 1"))
+        r = pp["heading"]["max_abs_error_deg"] / pt["heading"]["max_abs_error_deg"]
+        c.append(_claim("table5-max-error-ratio", 0.37, r, model, _ratio_status(r, 0.37, 0.1),
+                        "max|e| ratio P&PTSMC_2nd/PTSMC_2nd, paper-porpoising; reproduced within "
+                        "+-0.1, partial if below 1"))
+        e_pp, e_pt = pp["heading"]["max_abs_error_deg"], pt["heading"]["max_abs_error_deg"]
+        ok = (e_pp <= 5.0, e_pt > 5.0)
+        c.append(_claim("fig11d-within-5deg", 5.0, e_pp, model,
+                        REPRODUCED if all(ok) else PARTIAL if any(ok) else NOT_REPRODUCED,
+                        f"P&PTSMC_2nd max|e| {e_pp:.3g} deg must be <= 5 and PTSMC_2nd's "
+                        f"{e_pt:.3g} deg > 5"))
+    else:
+        for cid in ("table5-itae-ratio", "table5-max-error-ratio", "fig11d-within-5deg"):
+            c.append(_claim(cid, None, None, model, NOT_RUN, "a paper-porpoising run diverged"))
+
+    # Fig. 11b: TSMC_2nd unstable under the disturbance
+    if pt is not None:
+        e_pt = pt["heading"]["max_abs_error_deg"]
+        if t2 is None:
+            c.append(_claim("fig11b-tsmc2nd-unstable", None, math.inf, model, REPRODUCED,
+                            "TSMC_2nd diverged under the disturbance while PTSMC_2nd did not"))
+        else:
+            e2 = t2["heading"]["max_abs_error_deg"]
+            status = REPRODUCED if e2 > 2.0 * e_pt else PARTIAL if e2 > e_pt else NOT_REPRODUCED
+            c.append(_claim("fig11b-tsmc2nd-unstable", None, e2, model, status,
+                            f"TSMC_2nd max|e| {e2:.3g} deg vs PTSMC_2nd {e_pt:.3g} deg; "
+                            "reproduced if > 2x (or diverged), partial if larger"))
+
+    # Fig. 7: TSMC_1st oscillates under the rudder lag, TSMC_2nd settles
+    k1, k2 = ("paper-step", "tsmc-1st", model), ("paper-step", "tsmc-2nd", model)
+    if k1 in runs and k2 in runs:
+        osc = tail_max_abs_deg(runs[k1], "heading_error", 20.0)
+        calm = tail_max_abs_deg(runs[k2], "heading_error", 20.0)
+        ok = (osc > 2.0, calm < 0.6)
+        c.append(_claim("fig7-tsmc1st-oscillates", None, osc, model,
+                        REPRODUCED if all(ok) else PARTIAL if any(ok) else NOT_REPRODUCED,
+                        f"max|e| over the last 20 s: TSMC_1st {osc:.3g} deg (> 2 deg: sustained), "
+                        f"TSMC_2nd {calm:.2g} deg (< 0.6 deg: settled)"))
+    elif k2 in runs:
+        c.append(_claim("fig7-tsmc1st-oscillates", None, math.inf, model, REPRODUCED,
+                        "TSMC_1st diverged (unbounded) while TSMC_2nd settled"))
+
+    # Figs 6, 8: PTSMC surge settles faster than TSMC
+    for cid, sc in (("fig6-surge-ptsmc-faster", "paper-step"),
+                    ("fig8-surge-ptsmc-faster", "paper-sine")):
+        a, b = _get(metrics, sc, "tsmc-2nd", model), _get(metrics, sc, "ptsmc-2nd", model)
+        if a and b and a["surge"]["settling_times_s"] and b["surge"]["settling_times_s"]:
+            ta = [x for x in a["surge"]["settling_times_s"] if x is not None]
+            tb = [x for x in b["surge"]["settling_times_s"] if x is not None]
+            faster = sum(x < y for x, y in zip(tb, ta, strict=False))
+            r = float(np.mean(tb) / np.mean(ta)) if ta and tb else math.nan
+            n = len(ta)
+            status = REPRODUCED if faster == n else PARTIAL if faster else NOT_REPRODUCED
+            c.append(_claim(cid, None, r, model, status,
+                            f"mean surge settling PTSMC/TSMC (2 % band per step); PTSMC faster at "
+                            f"{faster} of {n} steps"))
+
+    # Fig. 9: PTSMC_2nd settles heading about 4x faster than TSMC_2nd (sine)
+    a, b = _get(metrics, "paper-sine", "tsmc-2nd", model), _get(metrics, "paper-sine",
+                                                                  "ptsmc-2nd", model)
+    if a and b:
+        ta, tb = a["heading"]["settling_time_s"], b["heading"]["settling_time_s"]
+        if ta is not None and tb is not None and tb > 0:
+            r = ta / tb
+            status = REPRODUCED if 3.0 <= r <= 5.0 else PARTIAL if r > 1.2 else NOT_REPRODUCED
+        else:
+            r, status = math.nan, NOT_REPRODUCED
+        c.append(_claim("fig9-heading-4x-faster", 4.0, r, model, status,
+                        "heading settling (2 % of the 30 deg amplitude) TSMC_2nd/PTSMC_2nd; "
+                        "reproduced in [3, 5], partial above 1.2"))
+
+    # Fig. 5: the rudder reaches 30 deg in about 4.5 s
+    kr = ("rudder-step", "open-loop", model)
+    if kr in runs:
+        t98 = rise_time(runs[kr], "delta", 30.0 * DEG)
+        ok = t98 is not None and abs(t98 - 4.5) <= 0.3
+        c.append(_claim("fig5-rudder-4.5s", 4.5, t98, model,
+                        REPRODUCED if ok else NOT_REPRODUCED,
+                        "time to 98 % of a 30 deg step, +-0.3 s; t_d was chosen from this "
+                        "claim (E-C3), so it checks consistency, not a prediction"))
+
+    # Predefined time: sigma reaches zero within T_c = 3 s
+    for cid, var, sc in (("predefined-time-heading", "sigma_r", "paper-step"),
+                         ("predefined-time-surge", "sigma_u", "paper-step")):
+        k = (sc, "ptsmc-2nd", model)
+        if k in runs:
+            tr = reach_time(runs[k], var)
+            ok = tr is not None and tr <= 3.0
+            c.append(_claim(cid, 3.0, tr, model, REPRODUCED if ok else NOT_REPRODUCED,
+                            f"first time |{var}| <= 1 % of its initial value, PTSMC_2nd, "
+                            "paper-step; must be <= T_c = 3 s (None: never)"))
+
+    # Fig. 10: surge tracking almost unchanged by the disturbance
+    a, b = _get(metrics, "paper-sine", "ptsmc-2nd", model), pt
+    if a and b and a["surge"]["itae_kn_s"] > 0:
+        r = b["surge"]["itae_kn_s"] / a["surge"]["itae_kn_s"]
+        c.append(_claim("fig10-surge-unchanged", 1.0, r, model,
+                        REPRODUCED if abs(r - 1.0) <= 0.1 else NOT_REPRODUCED,
+                        "surge ITAE with / without the disturbance, PTSMC_2nd; within +-10 %"))
+    return c

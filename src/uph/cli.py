@@ -1,0 +1,199 @@
+"""The ``uph`` command: parse, validate, call the layers, print, exit.
+
+Exit codes: 0 success; 2 bad input (one line on stderr, no traceback, nothing written);
+1 anything else (including a diverged simulation).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import tomllib
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from uph.errors import ParameterError, SimulationDiverged, UphError
+
+EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error as one line and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _positive_float(name: str):  # type: ignore[no-untyped-def]
+    def parse(text: str) -> float:
+        try:
+            x = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got '{text}'") from None
+        if not math.isfinite(x) or x <= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be positive, got '{text}'")
+        return x
+
+    return parse
+
+
+def _parse_sets(items: Sequence[str]) -> dict[str, float | str]:
+    out: dict[str, float | str] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ParameterError(f"--set '{item}': expected KEY=VALUE (see `uph list` for keys)")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def _check_output_file(path: Path, suffix: str) -> None:
+    if path.suffix != suffix:
+        raise ParameterError(f"--out '{path}': expected a {suffix} file name")
+    if path.is_dir():
+        raise ParameterError(f"--out '{path}': is a directory, expected a {suffix} file")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise ParameterError(f"--out '{path}': directory '{parent}' does not exist")
+    import os
+
+    if not os.access(parent, os.W_OK):
+        raise ParameterError(f"--out '{path}': directory '{parent}' is not writable")
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from uph.analysis import metrics
+    from uph.io import write_netcdf
+    from uph.params import load
+    from uph.sim import MODELS, simulate
+
+    overrides = _parse_sets(args.set)
+    if args.out is not None:
+        _check_output_file(Path(args.out), ".nc")
+    if args.config is not None:
+        model = load(args.config)
+    elif args.model in MODELS:
+        model = args.model
+    else:
+        raise ParameterError(f"--model '{args.model}' unknown (allowed: {', '.join(MODELS)})")
+    ds = simulate(args.scenario, controller=args.controller, model=model, dt=args.dt,
+                  overrides=overrides or None)
+    m = metrics(ds)
+    h, s = m["heading"], m["surge"]
+    print(f"{ds.attrs['scenario']} / {ds.attrs['controller']} / {ds.attrs['model']}: "
+          f"{m['duration_s']:g} s at dt = {m['dt_s']:g} s")
+    print(f"  heading: ITAE {h['itae_deg_s']:.6g} s*deg, max |e| {h['max_abs_error_deg']:.4g} deg,"
+          f" settling {h['settling_time_s']} s")
+    print(f"  surge:   ITAE {s['itae_kn_s']:.6g} s*kn, max |e| {s['max_abs_error_kn']:.4g} kn, "
+          f"settling {s['settling_time_s']} s")
+    print(f"  rudder max {m['rudder']['max_abs_deg']:.4g} deg, "
+          f"rate max {m['rudder']['max_rate_deg_s']:.4g} deg/s; "
+          f"thrust max {m['thrust']['max_abs_n']:.5g} N")
+    if args.out is not None:
+        write_netcdf(ds, args.out)
+        print(f"  wrote {args.out}")
+    return EXIT_OK
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    from uph.control import CONTROLLERS
+    from uph.params import SCHEMA, load
+    from uph.params.schema import CHOICE_DOCS, CHOICES
+    from uph.scenarios import SCENARIOS
+    from uph.sim import MODELS
+
+    print("scenarios:")
+    for sc in SCENARIOS.values():
+        print(f"  {sc.id:<18} v{sc.version}  {sc.description}")
+    print("controllers:")
+    for c in CONTROLLERS.values():
+        print(f"  {c.id:<18} {c.paper_name:<12} {c.description}")
+    print("models:")
+    sets = {m: load(m) for m in MODELS}
+    for m in MODELS:
+        print(f"  {m:<18} {_model_doc(m)}")
+    print("parameter keys (values in the unit shown; --set KEY=VALUE uses that unit):")
+    print(f"  {'key':<28} {'unit':<10} " + " ".join(f"{m:>12}" for m in MODELS) + "  meaning")
+    for section, specs in SCHEMA.items():
+        for key, spec in specs.items():
+            dotted = f"{section}.{key}"
+            entry = sets[MODELS[0]].entries[dotted]
+            vals = " ".join(f"{sets[m].entries[dotted].value:>12.6g}" for m in MODELS)
+            print(f"  {dotted:<28} {entry.unit:<10} {vals}  {spec.doc}")
+    for section, choices in CHOICES.items():
+        for key in choices:
+            dotted = f"{section}.{key}"
+            vals = " ".join(f"{sets[m].entries[dotted].value!s:>12}" for m in MODELS)
+            print(f"  {dotted:<28} {'':<10} {vals}  {CHOICE_DOCS.get(dotted, '')}")
+    return EXIT_OK
+
+
+def _model_doc(model: str) -> str:
+    from importlib import resources
+
+    text = (resources.files("uph.params") / "data" / f"{model}.toml").read_text("utf-8")
+    return str(tomllib.loads(text).get("meta", {}).get("description", ""))
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from uph.reproduce import reproduce
+
+    models = ("paper", "physical") if args.model == "both" else (args.model,)
+    reproduce(Path(args.out), models=models, dt=args.dt, progress=None)
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``uph`` command."""
+    parser = _Parser(prog="uph", description="Unmanned planing hull simulation and control.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    rep = sub.add_parser("reproduce", help="run every paper scenario x controller x model")
+    rep.add_argument("--out", default="results", help="output directory (default: results)")
+    rep.add_argument("--model", default="both", choices=("paper", "physical", "both"))
+    rep.add_argument("--dt", type=_positive_float("--dt"), default=1e-3, help="RK4 step [s]")
+    rep.set_defaults(func=_cmd_reproduce)
+
+    run = sub.add_parser("run", help="simulate one scenario with one controller")
+    run.add_argument("scenario")
+    run.add_argument("--controller", default=None, help="controller id (see `uph list`)")
+    run.add_argument("--model", default="paper", help="paper or physical")
+    run.add_argument("--dt", type=_positive_float("--dt"), default=1e-3, help="RK4 step [s]")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="override a parameter, in the unit `uph list` shows")
+    run.add_argument("--config", default=None, help="parameter file (TOML) instead of --model")
+    run.add_argument("--out", default=None, help="write the run as NetCDF (FILE.nc)")
+    run.set_defaults(func=_cmd_run)
+
+    lst = sub.add_parser("list", help="scenarios, controllers, models and parameter keys")
+    lst.set_defaults(func=_cmd_list)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``uph`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ParameterError as exc:
+        print(f"uph: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except SimulationDiverged as exc:
+        print(f"uph: simulation diverged: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except UphError as exc:
+        print(f"uph: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("uph: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return EXIT_OK
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

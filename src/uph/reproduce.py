@@ -1,0 +1,205 @@
+"""`uph reproduce`: every paper scenario x controller x model, metrics, claims, figures,
+report. The project's main job.
+
+Writes (the contract in shared/design/architecture.md)::
+
+    DIR/report.html  DIR/figures/fig05-*.png ... fig11-*.png  DIR/metrics.json
+    DIR/runs/SCENARIO__CONTROLLER__MODEL.nc
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from collections.abc import Callable, Iterable
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import xarray as xr
+
+from uph import __version__
+from uph.analysis.claims import RunKey, evaluate_claims
+from uph.analysis.metrics import metrics as run_metrics
+from uph.control.registry import PAPER_CONTROLLERS
+from uph.errors import ParameterError, SimulationDiverged
+from uph.io import write_netcdf, write_text
+from uph.scenarios.registry import PAPER_SCENARIOS
+from uph.sim.simulate import resolve_params, simulate
+
+ACTUATOR_RUN: RunKey = ("rudder-step", "open-loop", "")
+
+ASSUMPTIONS: tuple[tuple[str, str], ...] = (
+    ("Body origin at the CG; Table 3 inertias read as principal inertias about the CG "
+     "(read literally, M_RB is indefinite).", "e-a3-mass-matrix"),
+    ("C_RB in the skew-symmetric form; the printed eq (4) has three wrong entries.",
+     "e-a2-coriolis"),
+    ("Restoring, linear damping and added mass added (the paper has none; without them pitch "
+     "flips in 0.3 s).", "e-b7-completions"),
+    ("Surge resistance is eq (64) in m/s, blended linearly to zero below 2 m/s.",
+     "e-b3-resistance"),
+    ("Rudder: command limit 30 deg, first-order lag t_d = 0.9 s, slew 10 deg/s; eq (16) is "
+     "inverted.", "e-c3-rudder"),
+    ("paper model: D_q (C_f = 0.8) acts on heading through one fitted gain kappa_c; physical "
+     "model: D_q (C_f = 0.004) acts on pitch.", "paper-vs-physical"),
+    ("Heading law (51) with three signs corrected; (62) with +c_r4|Lambda| as its proof "
+     "needs.", "e-f6-heading-law"),
+    ("alpha_1 = 9/23 and alpha_2 = 9/16 (swapped in Table 4, eq 48); kappa_r = 50 deg.",
+     "e-f4-exponents"),
+    ("TSMC_1st is designed by us (the paper never prints it).", "e-f10-tsmc-1st"),
+    ("Surge steps at 0/20/40/60 s from rest; controllers at 1 kHz, RK4 at dt = 1 ms.",
+     "scenarios"),
+    ("The heading acceleration is the backward difference of the Euler heading rate.",
+     "measurements"),
+)
+"""One line per assumption the paper forced on us, with its anchor in docs/model.md."""
+
+SENSITIVITY: dict[str, tuple[tuple[str, Callable[[Any], float]], ...]] = {
+    "paper": (
+        ("rudder.t_d", lambda p: 0.5), ("rudder.t_d", lambda p: 1.8),
+        ("disturbance.heading_coupling", lambda p: 0.5 * p.disturbance.heading_coupling),
+        ("disturbance.heading_coupling", lambda p: 1.5 * p.disturbance.heading_coupling),
+        ("restoring.K_55", lambda p: 430.0), ("restoring.K_55", lambda p: 1100.0),
+    ),
+    "physical": (
+        ("rudder.t_d", lambda p: 0.5), ("rudder.t_d", lambda p: 1.8),
+        ("restoring.K_55", lambda p: 430.0), ("restoring.K_55", lambda p: 1100.0),
+        ("damping.D_66", lambda p: 0.1), ("damping.D_66", lambda p: 3.6),
+    ),
+}
+"""The least certain completions and the ends of their plausible ranges (docs/model.md)."""
+
+
+class Progress:
+    """A one-line progress bar on a terminal; silent otherwise."""
+
+    def __init__(self, total: int, enabled: bool | None = None, stream: Any = None):
+        self.total, self.done = total, 0
+        self.stream = stream or sys.stderr
+        self.enabled = self.stream.isatty() if enabled is None else enabled
+
+    def advance(self, label: str) -> None:
+        """Count one finished item."""
+        self.done += 1
+        if self.enabled:
+            n = 30 * self.done // max(self.total, 1)
+            self.stream.write(f"\r[{'#' * n}{'.' * (30 - n)}] {self.done}/{self.total} {label:<48}")
+            if self.done == self.total:
+                self.stream.write("\n")
+            self.stream.flush()
+
+
+def prepare_output(out: Path) -> None:
+    """Create DIR, DIR/figures and DIR/runs, or raise ParameterError saying why not."""
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--out '{out}': exists and is not a directory")
+    try:
+        for d in (out, out / "figures", out / "runs"):
+            d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ParameterError(f"--out '{out}': cannot create ({exc.strerror})") from None
+    if not os.access(out, os.W_OK):
+        raise ParameterError(f"--out '{out}': directory is not writable")
+
+
+def _simulate(key: RunKey, dt: float, overrides: dict | None = None
+              ) -> tuple[RunKey, xr.Dataset | None, str]:
+    scenario, controller, model = key
+    try:
+        return key, simulate(scenario, controller=controller, model=model, dt=dt,
+                             overrides=overrides), ""
+    except SimulationDiverged as exc:
+        return key, None, str(exc)
+
+
+def run_all(keys: Iterable[RunKey], dt: float, progress: Progress | None = None,
+            workers: int | None = None, overrides: dict | None = None
+            ) -> dict[RunKey, tuple[xr.Dataset | None, str]]:
+    """Simulate every key (threads: the compiled loop releases the GIL), in key order."""
+    keys = list(keys)
+    out: dict[RunKey, tuple[xr.Dataset | None, str]] = {}
+    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+        for key, ds, err in pool.map(lambda k: _simulate(k, dt, overrides), keys):
+            out[key] = (ds, err)
+            if progress:
+                progress.advance("/".join(key))
+    return out
+
+
+def _table5_ratios(results: dict[RunKey, tuple[xr.Dataset | None, str]], model: str
+                   ) -> tuple[float | None, float | None]:
+    pt = results.get(("paper-porpoising", "ptsmc-2nd", model), (None, ""))[0]
+    pp = results.get(("paper-porpoising", "pptsmc-2nd", model), (None, ""))[0]
+    if pt is None or pp is None:
+        return None, None
+    a, b = run_metrics(pt)["heading"], run_metrics(pp)["heading"]
+    return (round(b["itae_deg_s"] / a["itae_deg_s"], 4),
+            round(b["max_abs_error_deg"] / a["max_abs_error_deg"], 4))
+
+
+def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = None
+                ) -> list[dict[str, Any]]:
+    """How the two Table 5 ratios move when each uncertain completion is varied."""
+    rows: list[dict[str, Any]] = []
+    for model in models:
+        p = resolve_params(model)
+        for key, value_of in SENSITIVITY.get(model, ()):
+            section, _, name = key.partition(".")
+            si = value_of(p)
+            unit = p.entries[key].unit
+            from uph.units import TO_SI
+
+            value = si / TO_SI[unit]
+            keys = [("paper-porpoising", c, model) for c in ("ptsmc-2nd", "pptsmc-2nd")]
+            res = run_all(keys, dt, None, overrides={key: value})
+            itae, emax = _table5_ratios(res, model)
+            rows.append({"model": model, "parameter": key,
+                         "value": f"{value:.4g} {unit}".strip(),
+                         "nominal": f"{p.entries[key].value:.4g} {unit}".strip(),
+                         "itae_ratio": itae, "max_error_ratio": emax})
+            if progress:
+                progress.advance(f"sensitivity {model} {key}={value:.3g}")
+    return rows
+
+
+def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: float = 1e-3,
+              progress: bool | None = None, workers: int | None = None) -> dict[str, Any]:
+    """Run everything, write the contract's files into ``out``, return metrics.json's dict."""
+    from uph.report import build_report, make_figures
+
+    prepare_output(out)
+    keys = [(s, c, m) for m in models for s in PAPER_SCENARIOS for c in PAPER_CONTROLLERS]
+    keys += [(ACTUATOR_RUN[0], ACTUATOR_RUN[1], m) for m in models]
+    n_sens = sum(len(SENSITIVITY.get(m, ())) for m in models)
+    bar = Progress(len(keys) + n_sens + 1, enabled=progress)
+    simulate("paper-step", controller="pptsmc-2nd", duration=0.01)  # compile once, up front
+    results = run_all(keys, dt, bar, workers)
+
+    runs: dict[RunKey, xr.Dataset] = {}
+    per_run: dict[RunKey, dict | None] = {}
+    doc_runs: list[dict[str, Any]] = []
+    for key, (ds, err) in results.items():
+        scenario, controller, model = key
+        if ds is None:
+            per_run[key] = None
+            doc_runs.append({"scenario": scenario, "controller": controller, "model": model,
+                             "dt_s": dt, "status": "diverged", "error": err})
+            continue
+        runs[key] = ds
+        write_netcdf(ds, out / "runs" / f"{scenario}__{controller}__{model}.nc")
+        m = run_metrics(ds)
+        m["status"] = "ok"
+        per_run[key] = m
+        doc_runs.append(m)
+    claims = evaluate_claims(per_run, runs, models)
+    sens = sensitivity(models, dt, bar)
+    doc: dict[str, Any] = {"uph_version": __version__, "runs": doc_runs, "claims": claims,
+                           "sensitivity": sens}
+    figures: list[Path] = []
+    for model in models:
+        figures += make_figures(runs, out / "figures", model)
+    build_report(runs, doc, figures, sens, list(ASSUMPTIONS), out / "report.html")
+    write_text(out / "metrics.json", json.dumps(doc, indent=2) + "\n")
+    bar.advance("report")
+    return doc

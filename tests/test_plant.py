@@ -1,0 +1,241 @@
+"""The plant derivative x_dot = f(t, x, (thrust, rudder_cmd), disturbance, p)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import uph.params
+from uph.model import (
+    derivative,
+    inertia_about_origin,
+    kinematics,
+    pitching_moment,
+    rudder_rate,
+    surge_resistance,
+    total_mass_matrix,
+)
+
+FAST = settings(max_examples=60, deadline=None)
+
+KNOT = 1852.0 / 3600.0
+PAPER = uph.params.load("paper")
+PHYSICAL = uph.params.load("physical")
+
+
+def offset_variant(p: uph.params.Params) -> uph.params.Params:
+    """E-A3 (b): Table 3 inertias about the CG, CG at (0.694, 0, 0.23) m from the origin."""
+    return dataclasses.replace(p, hull=dataclasses.replace(p.hull, x_g=0.694, z_g=0.23))
+
+
+SETS = {"paper": PAPER, "physical": PHYSICAL, "offset": offset_variant(PHYSICAL)}
+
+
+def state(eta=(0.0,) * 6, nu=(0.0,) * 6, delta=0.0) -> np.ndarray:
+    return np.array([*eta, *nu, delta], dtype=float)
+
+
+def R(p, u: float) -> float:
+    r = p.resistance
+    return surge_resistance(u, r.R_1, r.R_0, r.u_blend)
+
+
+def newton_euler(h, nu: np.ndarray) -> np.ndarray:
+    v, w = nu[:3], nu[3:]
+    r_g = np.array([h.x_g, h.y_g, h.z_g])
+    I_O = inertia_about_origin(h)
+    force = h.m * (np.cross(w, v) + np.cross(w, np.cross(w, r_g)))
+    moment = np.cross(w, I_O @ w) + h.m * np.cross(r_g, np.cross(w, v))
+    return np.concatenate([force, moment])
+
+
+def expected_tau(p, x: np.ndarray, thrust: float, disturbance: bool) -> np.ndarray:
+    """tau of the plant docstring, written out from the parameters."""
+    u, delta = x[6], x[12]
+    d = 1.0 if disturbance else 0.0
+    d_q = pitching_moment(p.hull, u)
+    d_q0 = pitching_moment(p.hull, 0.0)
+    k = p.disturbance
+    return np.array([
+        thrust - R(p, u),
+        0.0,
+        0.0,
+        0.0,
+        k.pitch_coupling * d * d_q,
+        p.rudder.x_delta * thrust * math.sin(delta) + k.heading_coupling * d * (d_q - d_q0),
+    ])
+
+
+def damping(p) -> np.ndarray:
+    d = p.damping
+    return np.array([d.D_11, d.D_22, d.D_33, d.D_44, d.D_55, d.D_66])
+
+
+def restoring(p, eta: np.ndarray) -> np.ndarray:
+    k = p.restoring
+    return np.array([0.0, 0.0, k.K_33 * eta[2], k.K_44 * eta[3], k.K_55 * eta[4], 0.0])
+
+
+# ------------------------------------------------------------------------------ basics
+
+
+@pytest.mark.parametrize("name", SETS)
+def test_at_rest_without_input_is_equilibrium(name):
+    xdot = derivative(0.0, state(), (0.0, 0.0), False, SETS[name])
+    assert xdot.shape == (13,)
+    np.testing.assert_array_equal(xdot, np.zeros(13))
+
+
+def test_paper_disturbance_at_rest_is_equilibrium():
+    """In the paper set only D_q(u) - D_q(0) reaches the heading, so rest stays rest."""
+    np.testing.assert_array_equal(derivative(0.0, state(), (0.0, 0.0), True, PAPER), np.zeros(13))
+
+
+def test_derivative_is_time_invariant_and_pure():
+    x = state(eta=(1, 2, 0.01, 0.02, 0.03, 0.4), nu=(6, 0.1, 0.01, 0.02, 0.03, 0.1), delta=0.1)
+    x0 = x.copy()
+    a = derivative(0.0, x, (200.0, 0.2), True, PHYSICAL)
+    b = derivative(123.0, x, (200.0, 0.2), True, PHYSICAL)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(x, x0)
+
+
+@FAST
+@given(st.floats(0.0, 1500.0), st.floats(0.0, 15.0))
+def test_thrust_only_surge_acceleration(thrust, u):
+    """Origin at the CG: M is diagonal, so u_dot = (T - R(u)) / (m + A_11), nothing else."""
+    p = PAPER
+    xdot = derivative(0.0, state(nu=(u, 0, 0, 0, 0, 0)), (thrust, 0.0), False, p)
+    expected = np.zeros(13)
+    expected[0] = u  # x_dot at psi = 0
+    expected[6] = (thrust - R(p, u)) / (p.hull.m + p.added_mass.A_11)
+    np.testing.assert_allclose(xdot, expected, rtol=1e-12, atol=1e-12)
+
+
+def test_thrust_is_limited(paper_params):
+    x = state(nu=(5.0, 0, 0, 0, 0, 0))
+    top = derivative(0.0, x, (paper_params.thrust.max, 0.0), False, paper_params)
+    np.testing.assert_array_equal(derivative(0.0, x, (1e5, 0.0), False, paper_params), top)
+    bottom = derivative(0.0, x, (paper_params.thrust.min, 0.0), False, paper_params)
+    np.testing.assert_array_equal(derivative(0.0, x, (-50.0, 0.0), False, paper_params), bottom)
+    assert bottom[6] == pytest.approx(-R(paper_params, 5.0) / (20.8 + 1.04))
+
+
+@FAST
+@given(st.floats(-0.6, 0.6), st.floats(-1.5, 1.5), st.floats(0.0, 1500.0))
+def test_rudder_state_follows_rudder_law(delta, cmd, thrust):
+    p = PAPER
+    r = p.rudder
+    xdot = derivative(0.0, state(delta=delta), (thrust, cmd), False, p)
+    assert xdot[12] == rudder_rate(delta, cmd, r.t_d, r.rate_max, r.delta_max)
+    assert abs(xdot[12]) <= r.rate_max
+
+
+@FAST
+@given(st.floats(-0.5, 0.5), st.floats(0.0, 1500.0))
+def test_rudder_yaw_moment_at_rest(delta, thrust):
+    """Eq (39): N = x_delta P_u sin(delta) turns the hull, r_dot = N / (I_z + A_66)."""
+    p = PAPER
+    xdot = derivative(0.0, state(delta=delta), (thrust, delta), False, p)
+    n = p.rudder.x_delta * thrust * math.sin(delta)
+    assert xdot[11] == pytest.approx(n / (p.hull.I_z + p.added_mass.A_66), rel=1e-12, abs=1e-12)
+    assert xdot[7] == pytest.approx(0.0, abs=1e-12)  # origin at CG: no sway from a yaw moment
+    assert xdot[12] == 0.0  # command equals the rudder angle
+
+
+def test_pitch_restoring_and_damping(paper_params):
+    p = paper_params
+    theta, q = 0.1, 0.2
+    xdot = derivative(0.0, state(eta=(0, 0, 0, 0, theta, 0), nu=(0, 0, 0, 0, q, 0)),
+                      (0.0, 0.0), False, p)
+    i_y = p.hull.I_y + p.added_mass.A_55
+    assert xdot[10] == pytest.approx((-p.restoring.K_55 * theta - p.damping.D_55 * q) / i_y)
+    assert xdot[4] == pytest.approx(q * math.cos(0.0))
+    assert xdot[11] == pytest.approx(0.0, abs=1e-12)
+
+
+# ------------------------------------------------------------------------- disturbance
+
+
+@pytest.mark.parametrize("kn", [0, 10, 15, 20, 25])
+def test_physical_disturbance_acts_on_pitch(kn):
+    p = PHYSICAL
+    u = kn * KNOT
+    x = state(nu=(u, 0, 0, 0, 0, 0))
+    xdot = derivative(0.0, x, (0.0, 0.0), True, p)
+    d_q = pitching_moment(p.hull, u)
+    assert p.disturbance.pitch_coupling == 1.0
+    assert xdot[10] == pytest.approx(d_q / (p.hull.I_y + p.added_mass.A_55), rel=1e-12)
+    assert xdot[10] < 0.0  # bow-down moment in Fossen's bow-up-positive sign
+    assert xdot[11] == 0.0
+    off = derivative(0.0, x, (0.0, 0.0), False, p)
+    assert off[10] == 0.0
+    np.testing.assert_array_equal(np.delete(xdot, 10), np.delete(off, 10))
+
+
+@pytest.mark.parametrize("kn", [10, 15, 20, 25])
+def test_paper_disturbance_is_injected_into_heading(kn):
+    p = PAPER
+    u = kn * KNOT
+    x = state(nu=(u, 0, 0, 0, 0, 0))
+    xdot = derivative(0.0, x, (0.0, 0.0), True, p)
+    kappa_c = p.disturbance.heading_coupling
+    assert kappa_c > 0.0
+    d_q = pitching_moment(p.hull, u)
+    d_q0 = pitching_moment(p.hull, 0.0)
+    expected = kappa_c * (d_q - d_q0) / (p.hull.I_z + p.added_mass.A_66)
+    assert xdot[11] == pytest.approx(expected, rel=1e-12)
+    assert xdot[11] < 0.0
+    assert xdot[10] == 0.0  # no pitch moment in the paper set
+    off = derivative(0.0, x, (0.0, 0.0), False, p)
+    assert off[11] == 0.0
+    np.testing.assert_array_equal(np.delete(xdot, 11), np.delete(off, 11))
+
+
+# ------------------------------------------------------- full equation and power balance
+
+pose = st.tuples(
+    st.floats(-100, 100), st.floats(-100, 100), st.floats(-0.2, 0.2),
+    st.floats(-0.5, 0.5), st.floats(-1.0, 1.0), st.floats(-math.pi, math.pi),
+)
+velocity = st.tuples(
+    st.floats(-2, 15), st.floats(-2, 2), st.floats(-1, 1),
+    st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1),
+)
+
+
+@FAST
+@given(st.sampled_from(sorted(SETS)), pose, velocity, st.floats(-0.5, 0.5),
+       st.floats(0.0, 1500.0), st.floats(-1.0, 1.0), st.booleans())
+def test_derivative_solves_equations_of_motion(name, eta, nu, delta, thrust, cmd, dist):
+    """M nu_dot + C(nu) nu + D nu + G eta = tau, eta_dot = J(eta) nu, for random states."""
+    p = SETS[name]
+    x = state(eta, nu, delta)
+    xdot = derivative(0.0, x, (thrust, cmd), dist, p)
+    e, n = x[:6], x[6:12]
+    lhs = total_mass_matrix(p) @ xdot[6:12]
+    rhs = (expected_tau(p, x, thrust, dist) - newton_euler(p.hull, n) - damping(p) * n
+           - restoring(p, e))
+    np.testing.assert_allclose(lhs, rhs, rtol=1e-9, atol=1e-9 * (1.0 + np.abs(rhs).max()))
+    np.testing.assert_allclose(xdot[:6], kinematics(e) @ n, rtol=1e-12, atol=1e-12)
+    r = p.rudder
+    assert xdot[12] == rudder_rate(delta, cmd, r.t_d, r.rate_max, r.delta_max)
+
+
+@FAST
+@given(st.sampled_from(sorted(SETS)), pose, velocity, st.floats(-0.5, 0.5))
+def test_rigid_body_terms_do_no_work(name, eta, nu, delta):
+    """Power balance: d/dt (nu^T M nu / 2) = nu^T (tau - D nu - G eta); C_RB drops out."""
+    p = SETS[name]
+    x = state(eta, nu, delta)
+    thrust = 300.0
+    xdot = derivative(0.0, x, (thrust, delta), True, p)
+    n = x[6:12]
+    power_in = n @ (expected_tau(p, x, thrust, True) - damping(p) * n - restoring(p, x[:6]))
+    kinetic_rate = n @ total_mass_matrix(p) @ xdot[6:12]
+    assert kinetic_rate == pytest.approx(power_in, rel=1e-9, abs=1e-8)
