@@ -202,7 +202,7 @@ def test_missing_file(tmp_path):
 def test_malformed_toml(tmp_path):
     path = tmp_path / "bad.toml"
     path.write_text('base = "paper"\n[hull\nm = \n', encoding="utf-8")
-    with pytest.raises(ParameterError, match=r"bad: malformed TOML"):
+    with pytest.raises(ParameterError, match=r"bad.toml: malformed TOML"):
         load(path)
 
 

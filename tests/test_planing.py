@@ -17,6 +17,7 @@ from uph.model import (
     surge_resistance,
     thrust_required,
     total_moment,
+    trim_moment,
 )
 
 FAST = settings(max_examples=80, deadline=None)
@@ -93,7 +94,8 @@ def test_paper_friction_and_pitching_moment(paper_params, kn, d_f, d_q):
 def test_static_weight_term(paper_params):
     pl = paper_params.planing
     weight = paper_params.hull.m * pl.g
-    static = total_moment(weight, pl.tau, pl.epsilon, pl.a, pl.c, pl.f, 0.0)
+    static = trim_moment(weight, pl.tau, pl.epsilon, pl.c, pl.f)
+    assert total_moment(static, pl.a, pl.f, 0.0) == static
     assert static == pytest.approx(hand_static_term(), rel=1e-12)
     assert static == pytest.approx(20.03, abs=0.01)
     # at rest D_f = 0, so D_q(0) is minus the weight term, independent of C_f

@@ -27,8 +27,10 @@ from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
 from uph.scenarios.registry import PAPER_SCENARIOS
 from uph.sim.simulate import resolve_params, simulate
+from uph.units import TO_SI
 
 ACTUATOR_RUN: RunKey = ("rudder-step", "open-loop", "")
+
 
 ASSUMPTIONS: tuple[tuple[str, str], ...] = (
     ("Body origin at the CG; Table 3 inertias read as principal inertias about the CG "
@@ -145,12 +147,8 @@ def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = 
     for model in models:
         p = resolve_params(model)
         for key, value_of in SENSITIVITY.get(model, ()):
-            section, _, name = key.partition(".")
-            si = value_of(p)
             unit = p.entries[key].unit
-            from uph.units import TO_SI
-
-            value = si / TO_SI[unit]
+            value = value_of(p) / TO_SI[unit]
             keys = [("paper-porpoising", c, model) for c in ("ptsmc-2nd", "pptsmc-2nd")]
             res = run_all(keys, dt, None, overrides={key: value})
             itae, emax = _table5_ratios(res, model)
@@ -161,6 +159,14 @@ def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = 
             if progress:
                 progress.advance(f"sensitivity {model} {key}={value:.3g}")
     return rows
+
+
+def _docs_href(out: Path) -> str:
+    """Relative link from the report to docs/model.md when run from a source checkout."""
+    docs = Path.cwd() / "docs" / "model.md"
+    if docs.exists():
+        return os.path.relpath(docs, out.resolve())
+    return "docs/model.md"
 
 
 def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: float = 1e-3,
@@ -199,7 +205,8 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     figures: list[Path] = []
     for model in models:
         figures += make_figures(runs, out / "figures", model)
-    build_report(runs, doc, figures, sens, list(ASSUMPTIONS), out / "report.html")
+    build_report(runs, doc, figures, sens, list(ASSUMPTIONS), out / "report.html",
+                 docs_href=_docs_href(out))
     write_text(out / "metrics.json", json.dumps(doc, indent=2) + "\n")
     bar.advance("report")
     return doc

@@ -101,9 +101,9 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                         "max|e| ratio P&PTSMC_2nd/PTSMC_2nd, paper-porpoising; reproduced within "
                         "+-0.1, partial if below 1"))
         e_pp, e_pt = pp["heading"]["max_abs_error_deg"], pt["heading"]["max_abs_error_deg"]
-        ok = (e_pp <= 5.0, e_pt > 5.0)
+        both = (e_pp <= 5.0, e_pt > 5.0)
         c.append(_claim("fig11d-within-5deg", 5.0, e_pp, model,
-                        REPRODUCED if all(ok) else PARTIAL if any(ok) else NOT_REPRODUCED,
+                        REPRODUCED if all(both) else PARTIAL if any(both) else NOT_REPRODUCED,
                         f"P&PTSMC_2nd max|e| {e_pp:.3g} deg must be <= 5 and PTSMC_2nd's "
                         f"{e_pt:.3g} deg > 5"))
     else:
@@ -128,9 +128,9 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
     if k1 in runs and k2 in runs:
         osc = tail_max_abs_deg(runs[k1], "heading_error", 20.0)
         calm = tail_max_abs_deg(runs[k2], "heading_error", 20.0)
-        ok = (osc > 2.0, calm < 0.6)
+        both = (osc > 2.0, calm < 0.6)
         c.append(_claim("fig7-tsmc1st-oscillates", None, osc, model,
-                        REPRODUCED if all(ok) else PARTIAL if any(ok) else NOT_REPRODUCED,
+                        REPRODUCED if all(both) else PARTIAL if any(both) else NOT_REPRODUCED,
                         f"max|e| over the last 20 s: TSMC_1st {osc:.3g} deg (> 2 deg: sustained), "
                         f"TSMC_2nd {calm:.2g} deg (< 0.6 deg: settled)"))
     elif k2 in runs:

@@ -29,7 +29,8 @@ import numpy.typing as npt
 
 from uph.units import DEG, KNOT
 
-__all__ = ["iae", "itae", "max_abs", "metrics", "overshoot", "settling_time"]
+__all__ = ["iae", "itae", "max_abs", "metrics", "metrics_from_summary", "overshoot",
+           "settling_time"]
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
@@ -388,4 +389,58 @@ def metrics(ds: Any) -> dict[str, Any]:
         },
         "thrust": {"max_abs_n": r(max_abs(np.asarray(ds["thrust"].values, dtype=np.float64)))},
         "prescribed_bound": {"max_abs_error_over_rho": r(max_abs(e_psi_rad / rho))},
+    }
+
+
+def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
+    """The :func:`metrics` dictionary from in-loop accumulators (no trajectory kept).
+
+    Parameters
+    ----------
+    summary : dict
+        As returned by :func:`uph.sim.simulate_summary`.
+
+    Returns
+    -------
+    dict
+        The same keys as :func:`metrics`. The integrals use the rectangle rule at the
+        integration step instead of the trapezoid at the log rate, so values agree to
+        about 0.1 %; the heading overshoot is not accumulated (None).
+    """
+    attrs, acc = summary["attrs"], summary["acc"]
+    r = _round_sig
+    heading_settling: float | None = None
+    if str(attrs.get("heading_reference_kind", "none")) != "none":
+        heading_settling = None if acc["heading_ended_out"] else max(acc["heading_last_out"], 0.0)
+    per_step: list[float | None] = [
+        None if ended else max(last, 0.0) for last, ended in summary["surge_steps"]
+    ]
+    surge_settling = (max(s for s in per_step if s is not None)
+                      if per_step and all(s is not None for s in per_step) else None)
+    return {
+        "scenario": str(attrs.get("scenario", "")),
+        "controller": str(attrs.get("controller", "")),
+        "model": str(attrs.get("model", "")),
+        "dt_s": r(float(attrs["dt_s"])),
+        "duration_s": r(float(attrs["duration_s"])),
+        "heading": {
+            "itae_deg_s": r(acc["itae_heading"] / DEG),
+            "iae_deg_s": r(acc["iae_heading"] / DEG),
+            "max_abs_error_deg": r(acc["max_abs_heading"] / DEG),
+            "settling_time_s": r(heading_settling),
+            "overshoot_deg": None,
+            "final_abs_error_deg": r(acc["final_abs_heading"] / DEG),
+        },
+        "surge": {
+            "itae_kn_s": r(acc["itae_surge"] / KNOT),
+            "max_abs_error_kn": r(acc["max_abs_surge"] / KNOT),
+            "settling_time_s": r(surge_settling),
+            "settling_times_s": [r(s) for s in per_step],
+        },
+        "rudder": {
+            "max_abs_deg": r(acc["max_abs_delta"] / DEG),
+            "max_rate_deg_s": r(acc["max_abs_delta_rate"] / DEG),
+        },
+        "thrust": {"max_abs_n": r(acc["max_abs_thrust"])},
+        "prescribed_bound": {"max_abs_error_over_rho": r(acc["max_abs_over_rho"])},
     }

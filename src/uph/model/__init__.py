@@ -11,6 +11,7 @@ from uph.model.planing import (
     surge_resistance,
     thrust_required,
     total_moment,
+    trim_moment,
 )
 from uph.model.plant import derivative, plant_constants, total_mass_matrix
 from uph.model.rigid_body import coriolis_matrix, inertia_about_origin, mass_matrix
@@ -37,4 +38,5 @@ __all__ = [
     "thrust_required",
     "total_mass_matrix",
     "total_moment",
+    "trim_moment",
 ]

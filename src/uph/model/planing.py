@@ -61,23 +61,32 @@ def thrust_required(weight: float, tau: float, d_f: float) -> float:
 
 
 @njit(cache=True)
-def total_moment(weight: float, tau: float, epsilon: float, a: float, c: float, f: float,
-                 d_f: float) -> float:
-    """M_tot, Savitsky's bow-down-positive moment about the CG [N m], eq (12).
-
-    ``a - f`` multiplies D_f; eq (13) prints ``alpha - f`` by mistake (E-B5).
-    """
-    static = c / math.cos(tau) * (1.0 - math.sin(tau) * math.sin(tau + epsilon)) - f * math.sin(tau)
-    return weight * static + d_f * (a - f)
+def trim_moment(weight: float, tau: float, epsilon: float, c: float, f: float) -> float:
+    """Delta [c / cos(tau) (1 - sin(tau) sin(tau + eps)) - f sin(tau)] [N m]: the weight part
+    of eq (12), constant for a fixed trim (20.03 N m for the paper's hull)."""
+    return weight * (c / math.cos(tau) * (1.0 - math.sin(tau) * math.sin(tau + epsilon))
+                     - f * math.sin(tau))
 
 
 @njit(cache=True)
-def pitching_moment_at(u: float, weight: float, vm_ratio: float, rho: float, A_w: float,
-                       C_f: float, tau: float, epsilon: float, a: float, c: float,
-                       f: float) -> float:
-    """D_q = -M_tot [N m] at surge speed u, eqs (13), (65), (66); Fossen sign, bow up > 0."""
-    d_f = friction_drag(vm_ratio * u, rho, A_w, C_f)
-    return -total_moment(weight, tau, epsilon, a, c, f, d_f)
+def total_moment(trim: float, a: float, f: float, d_f: float) -> float:
+    """M_tot = trim moment + D_f (a - f), Savitsky's bow-down-positive moment [N m], eq (12).
+
+    ``trim`` is :func:`trim_moment`; ``a - f`` multiplies D_f where eq (13) prints
+    ``alpha - f`` by mistake (E-B5).
+    """
+    return trim + d_f * (a - f)
+
+
+@njit(cache=True)
+def pitching_moment_at(u: float, trim: float, vm_ratio: float, rho: float, A_w: float,
+                       C_f: float, a: float, f: float) -> float:
+    """D_q = -M_tot [N m] at surge speed u, eqs (13), (65), (66); Fossen sign, bow up > 0.
+
+    ``trim`` (:func:`trim_moment`) and ``vm_ratio`` (:func:`mean_velocity_ratio`) depend
+    only on the fixed trim and geometry, so callers evaluate them once.
+    """
+    return -total_moment(trim, a, f, friction_drag(vm_ratio * u, rho, A_w, C_f))
 
 
 @njit(cache=True)
@@ -109,6 +118,6 @@ def pitching_moment(hull: Hull, u: float) -> float:
     """
     pl = _planing(hull)
     return pitching_moment_at(  # type: ignore[no-any-return]
-        float(u), hull.m * pl.g, mean_velocity_ratio(pl.lambda_w, pl.tau, pl.beta), pl.rho,
-        pl.A_w, pl.C_f, pl.tau, pl.epsilon, pl.a, pl.c, pl.f,
+        float(u), trim_moment(hull.m * pl.g, pl.tau, pl.epsilon, pl.c, pl.f),
+        mean_velocity_ratio(pl.lambda_w, pl.tau, pl.beta), pl.rho, pl.A_w, pl.C_f, pl.a, pl.f,
     )

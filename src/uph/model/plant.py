@@ -27,7 +27,12 @@ from uph.model.hydrostatics import (
     restoring_vector,
 )
 from uph.model.kinematics import eta_dot
-from uph.model.planing import mean_velocity_ratio, pitching_moment_at, surge_resistance
+from uph.model.planing import (
+    mean_velocity_ratio,
+    pitching_moment_at,
+    surge_resistance,
+    trim_moment,
+)
 from uph.model.rigid_body import coriolis_force, inertia_about_origin, mass_matrix
 from uph.model.rudder import rudder_rate, rudder_yaw_moment
 from uph.params.sets import Params
@@ -51,15 +56,12 @@ class PlantConstants(NamedTuple):
     M_inv: np.ndarray
     D: np.ndarray
     G: np.ndarray
-    weight: float
+    trim: float
     vm_ratio: float
     rho: float
     A_w: float
     C_f: float
-    tau: float
-    epsilon: float
     a: float
-    c: float
     f: float
     R_1: float
     R_0: float
@@ -84,9 +86,8 @@ def total_mass_matrix(p: Params) -> np.ndarray:
 def plant_constants(p: Params) -> PlantConstants:
     """Flatten a parameter set into the compiled plant's constants (M^-1 precomputed)."""
     h, pl = p.hull, p.planing
-    weight = h.m * pl.g
+    trim = trim_moment(h.m * pl.g, pl.tau, pl.epsilon, pl.c, pl.f)
     vm = mean_velocity_ratio(pl.lambda_w, pl.tau, pl.beta)
-    planing_args = (weight, vm, pl.rho, pl.A_w, pl.C_f, pl.tau, pl.epsilon, pl.a, pl.c, pl.f)
     return PlantConstants(
         m=h.m,
         r_g=np.array([h.x_g, h.y_g, h.z_g]),
@@ -94,15 +95,12 @@ def plant_constants(p: Params) -> PlantConstants:
         M_inv=np.ascontiguousarray(np.linalg.inv(total_mass_matrix(p))),
         D=damping_vector(p.damping),
         G=restoring_vector(p.restoring),
-        weight=weight,
+        trim=trim,
         vm_ratio=vm,
         rho=pl.rho,
         A_w=pl.A_w,
         C_f=pl.C_f,
-        tau=pl.tau,
-        epsilon=pl.epsilon,
         a=pl.a,
-        c=pl.c,
         f=pl.f,
         R_1=p.resistance.R_1,
         R_0=p.resistance.R_0,
@@ -115,7 +113,7 @@ def plant_constants(p: Params) -> PlantConstants:
         thrust_max=p.thrust.max,
         pitch_coupling=p.disturbance.pitch_coupling,
         heading_coupling=p.disturbance.heading_coupling,
-        D_q0=pitching_moment_at(0.0, *planing_args),
+        D_q0=pitching_moment_at(0.0, trim, vm, pl.rho, pl.A_w, pl.C_f, pl.a, pl.f),
         tilt_max=p.limits.tilt_max,
     )
 
@@ -123,8 +121,7 @@ def plant_constants(p: Params) -> PlantConstants:
 @njit(cache=True)
 def pitching_moment_signal(u: float, pc: PlantConstants) -> float:
     """D_q(u) [N m], eq (13), with the set's C_f (the Fig. 11a signal)."""
-    return pitching_moment_at(u, pc.weight, pc.vm_ratio, pc.rho, pc.A_w, pc.C_f, pc.tau,
-                              pc.epsilon, pc.a, pc.c, pc.f)
+    return pitching_moment_at(u, pc.trim, pc.vm_ratio, pc.rho, pc.A_w, pc.C_f, pc.a, pc.f)
 
 
 @njit(cache=True)

@@ -130,7 +130,9 @@ def _entry(key: str, raw: Any, previous: Entry | None, where: str) -> Entry:
     if isinstance(raw, dict):
         unknown = set(raw) - {"value", "unit", "source"}
         if unknown or "value" not in raw:
-            raise ParameterError(f"{where}: {key} must be {{value = ..., unit = ..., source = ...}}")
+            raise ParameterError(
+                f"{where}: {key} must be {{value = ..., unit = ..., source = ...}}"
+            )
         unit = str(raw.get("unit", previous.unit if previous else ""))
         source = str(raw.get("source", "user file"))
         return Entry(_coerce(key, raw["value"]), unit, source)

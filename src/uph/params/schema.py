@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 _ALTERNATIVE_UNITS = {"rad": ("deg",), "rad/s": ("deg/s",), "m/s": ("kn",), "1": ("", "-")}
 
@@ -57,8 +58,8 @@ class Spec:
         return f"{left}{lo}, {hi}{right}{u}"
 
 
-POS = {"lo": 0.0, "lo_open": True}
-NONNEG = {"lo": 0.0}
+POS: dict[str, Any] = {"lo": 0.0, "lo_open": True}
+NONNEG: dict[str, Any] = {"lo": 0.0}
 HALF_PI = math.pi / 2
 
 SCHEMA: dict[str, dict[str, Spec]] = {

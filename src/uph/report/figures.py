@@ -50,6 +50,9 @@ FloatArray = npt.NDArray[np.float64]
 DPI = 110
 """Resolution of the PNGs."""
 
+FILE_MODE = 0o644
+"""Permissions of the files written (the temporary files are created 0600)."""
+
 RUDDER_SCENARIO = "rudder-step"
 OPEN_LOOP = "open-loop"
 
@@ -76,7 +79,7 @@ _LINESTYLES: dict[str, Any] = {
 """Dashed styles for the later controllers, so curves that coincide stay visible."""
 _REF_STYLE: dict[str, Any] = {"color": "black", "linestyle": "--", "linewidth": 1.0}
 
-_RC: dict[str, Any] = {
+_RC: Any = {  # Any: matplotlib types rc keys as a Literal of every known key
     "font.size": 9.0,
     "axes.titlesize": 9.0,
     "axes.labelsize": 9.0,
@@ -259,16 +262,21 @@ class _Panel:
     missing: list[str]
 
 
-def _note_missing(panel: _Panel) -> None:
-    if panel.missing:
-        panel.ax.text(0.5, 0.5, "no run: " + ", ".join(panel.missing), transform=panel.ax.transAxes,
-                      ha="center", va="center", fontsize=8, color="0.4",
-                      bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.8})
-
-
 def _finish(panel: _Panel, suffix: str = "") -> None:
-    panel.ax.set_title(panel.title + suffix, loc="left")
-    _note_missing(panel)
+    """Title (with the scale note and any missing run), and the legend.
+
+    A missing run is named in the title; a panel with nothing drawn says so in its middle.
+    """
+    title = panel.title + suffix
+    if panel.missing:
+        note = "no run: " + ", ".join(panel.missing)
+        if panel.curves:
+            title += f" [{note}]"
+        else:
+            panel.ax.text(0.5, 0.5, note, transform=panel.ax.transAxes, ha="center",
+                          va="center", fontsize=8, color="0.4",
+                          bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.8})
+    panel.ax.set_title(title, loc="left")
     handles, _ = panel.ax.get_legend_handles_labels()
     if handles:
         panel.ax.legend(loc="best", framealpha=0.8)
@@ -295,8 +303,10 @@ def _clip_to(panel: _Panel, lo: float, hi: float, unit: str) -> str:
                   default=hi)
     if data_lo >= lo and data_hi <= hi:
         return ""
-    panel.ax.set_ylim(max(lo, data_lo), min(hi, data_hi))
-    return f" (y clipped to [{lo:g}, {hi:g}] {unit})"
+    y0, y1 = max(lo, data_lo), min(hi, data_hi)
+    pad = 0.03 * (y1 - y0)
+    panel.ax.set_ylim(y0 - pad, y1 + pad)
+    return f" (y clipped to [{y0:.0f}, {y1:.0f}] {unit})"
 
 
 def _heading_range(ref_deg: Sequence[FloatArray], initial_deg: Sequence[float]
@@ -368,6 +378,7 @@ class _Drawer:
                 a.ax.plot(t, cmd / DEG, label="command", **_REF_STYLE)
             if delta is not None:
                 a.ax.plot(t, delta / DEG, color=_COLOURS[OPEN_LOOP], label="rudder angle")
+                a.curves.append(delta / DEG)
                 if rate is None and delta.size > 1:
                     rate = np.gradient(delta, t)
             else:
@@ -378,6 +389,7 @@ class _Drawer:
             limit = _rate_limit(ds) / DEG
             if rate is not None:
                 b.ax.plot(t, rate / DEG, color=_COLOURS[OPEN_LOOP], label="rudder rate")
+                b.curves.append(rate / DEG)
             else:
                 b.missing.append("rudder rate")
             for sign in (1.0, -1.0):
@@ -474,6 +486,7 @@ class _Drawer:
             dq = None if ds is None else _values(ds, "pitching_moment")
             if ds is not None and dq is not None:
                 a.ax.plot(_time(ds), dq, color="tab:brown", label=f"D_q ({_paper_name(c)} run)")
+                a.curves.append(dq)
                 break
         else:
             a.missing.append("pitching moment")
@@ -534,6 +547,7 @@ def _save_atomic(fig: Figure, path: Path) -> None:
     try:
         with os.fdopen(fd, "wb") as fh:
             fig.savefig(fh, format="png", dpi=DPI, metadata={"Software": None})
+        os.chmod(tmp, FILE_MODE)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):

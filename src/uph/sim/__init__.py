@@ -2,7 +2,14 @@
 
 from uph.sim.integrators import integrate_plant, rk4_step
 from uph.sim.loop import run_loop
-from uph.sim.simulate import DT_MAX, MODELS, resolve_params, simulate, to_dataset
+from uph.sim.simulate import (
+    DT_MAX,
+    MODELS,
+    resolve_params,
+    simulate,
+    simulate_summary,
+    to_dataset,
+)
 
-__all__ = ["DT_MAX", "MODELS", "integrate_plant", "resolve_params", "rk4_step", "run_loop", "simulate",
-           "to_dataset"]
+__all__ = ["DT_MAX", "MODELS", "integrate_plant", "resolve_params", "rk4_step", "run_loop",
+           "simulate", "simulate_summary", "to_dataset"]

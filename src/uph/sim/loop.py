@@ -17,6 +17,7 @@ from uph.model.plant import DELTA, N_STATE, PlantConstants, pitching_moment_sign
 from uph.model.rudder import rudder_rate
 from uph.scenarios.references import ReferenceConstants, reference_at
 from uph.sim.integrators import rk4_step
+from uph.sim.summary import accumulate
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -60,12 +61,14 @@ def _log(i: int, t: float, x: np.ndarray, thrust: float, cmd: np.ndarray, ref: n
 def run_loop(x: np.ndarray, pc: PlantConstants, cc: ControllerConstants,
              rc: ReferenceConstants, disturbance: float, dt: float, n_steps: int,
              ctrl_every: int, log_every: int, log_x: np.ndarray, log_cmd: np.ndarray,
-             log_ref: np.ndarray, log_diag: np.ndarray, log_aux: np.ndarray
-             ) -> tuple[int, int, int]:
+             log_ref: np.ndarray, log_diag: np.ndarray, log_aux: np.ndarray,
+             acc: np.ndarray, acc_steps: np.ndarray, step_t: np.ndarray,
+             step_band: np.ndarray, band_h: float) -> tuple[int, int, int]:
     """Integrate ``n_steps`` of ``dt`` from state ``x`` (modified in place).
 
     The controller ticks every ``ctrl_every`` steps and its command is held in between;
-    a log row is written every ``log_every`` steps and after the last step.
+    a log row is written every ``log_every`` steps and after the last step; the metrics
+    accumulators (:mod:`uph.sim.summary`) take every step.
 
     Returns
     -------
@@ -96,6 +99,8 @@ def run_loop(x: np.ndarray, pc: PlantConstants, cc: ControllerConstants,
             _log(n_logged, t, x, thrust, cmd, ref, diag, disturbance, pc, log_x, log_cmd,
                  log_ref, log_diag, log_aux)
             n_logged += 1
+        accumulate(acc, acc_steps, step_t, step_band, band_h, t, dt if k < n_steps else 0.0,
+                   x, diag, cmd, thrust, pc)
         if k == n_steps:
             break
         rk4_step(x, dt, thrust, cmd[1], disturbance, pc, scratch)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -15,9 +17,13 @@ from uph.model.plant import DOF, ETA_NAMES, N_STATE, NU_NAMES, plant_constants
 from uph.params import NAMED_SETS, Params, load
 from uph.scenarios.registry import Scenario, get_scenario
 from uph.sim.loop import STATUS_NONFINITE, STATUS_OK, LogBuffers, run_loop
+from uph.sim.summary import ACC_NAMES, new_accumulators
 
 MODELS = NAMED_SETS
 """Model ids: each names the parameter set that defines it."""
+
+SETTLING_FRACTION = 0.02
+"""Settling band: 2 % of the step (python-control's convention)."""
 
 DT_MAX = 0.01
 """Largest accepted step [s]: above it RK4 misses the rudder lag and the 1 kHz controller."""
@@ -85,22 +91,66 @@ def simulate(scenario: str | Scenario, controller: str | None = None,
     SimulationDiverged
         Non-finite state, or roll/pitch beyond ``limits.tilt_max``.
     """
+    run = _run(scenario, controller, model, dt, overrides, duration, log_rate_hz)
+    return to_dataset(run.logs, run.n_logged, run.attrs)
+
+
+def simulate_summary(scenario: str | Scenario, controller: str | None = None,
+                     model: str | Params = "paper", dt: float = 1e-3,
+                     overrides: dict[str, float | str] | None = None,
+                     duration: float | None = None) -> dict[str, Any]:
+    """Simulate one run keeping only the in-loop metrics accumulators (no trajectory).
+
+    Returns
+    -------
+    dict
+        ``attrs`` (as a Dataset's), ``acc`` (name -> SI value, :mod:`uph.sim.summary`) and
+        ``surge_steps`` (list of (last time out of band from the step or -1, ended out)).
+        :func:`uph.analysis.metrics_from_summary` turns it into the metrics dict.
+    """
+    run = _run(scenario, controller, model, dt, overrides, duration, None)
+    return {"attrs": run.attrs, "acc": dict(zip(ACC_NAMES, map(float, run.acc), strict=True)),
+            "surge_steps": [(float(a), float(b)) for a, b in run.acc_steps]}
+
+
+@dataclass
+class _Run:
+    logs: LogBuffers
+    n_logged: int
+    attrs: dict[str, Any]
+    acc: np.ndarray
+    acc_steps: np.ndarray
+
+
+def _run(scenario: str | Scenario, controller: str | None, model: str | Params, dt: float,
+         overrides: dict[str, float | str] | None, duration: float | None,
+         log_rate_hz: float | None) -> _Run:
     sc = get_scenario(scenario) if isinstance(scenario, str) else scenario
     ctrl_id = controller or sc.default_controller
     get_spec(ctrl_id)
     p = resolve_params(model, overrides)
     model_id = model if isinstance(model, str) else p.name
     T = sc.duration_s if duration is None else float(duration)
-    n_steps, ctrl_every, log_every = step_counts(T, dt, p.controller.rate_hz, log_rate_hz)
+    n_steps, ctrl_every, log_every = step_counts(T, dt, p.controller.rate_hz,
+                                                 log_rate_hz or 1.0 / T)
+    if log_rate_hz is None:
+        log_every = n_steps
     pc = plant_constants(p)
     cc = controller_constants(ctrl_id, p, sc.schedule_arrays())
     rc = sc.reference_constants()
     n_log = n_steps // log_every + 1 + (1 if n_steps % log_every else 0)
     logs = LogBuffers(n_log)
+    step_times, step_sizes = sc.surge_step_info()
+    acc, acc_steps = new_accumulators(len(step_times))
+    step_t = np.array(step_times or [0.0])
+    step_band = SETTLING_FRACTION * np.abs(np.array(step_sizes or [0.0]))
+    _, heading_size = sc.heading_reference()
+    band_h = SETTLING_FRACTION * heading_size if heading_size > 0 else math.inf
     x = np.zeros(N_STATE)
     x[6] = sc.u0
     status, k, n = run_loop(x, pc, cc, rc, float(sc.disturbance), dt, n_steps, ctrl_every,
-                            log_every, logs.x, logs.cmd, logs.ref, logs.diag, logs.aux)
+                            log_every, logs.x, logs.cmd, logs.ref, logs.diag, logs.aux,
+                            acc, acc_steps, step_t, step_band, band_h)
     if status != STATUS_OK:
         what = "non-finite state" if status == STATUS_NONFINITE else (
             f"roll or pitch beyond {math.degrees(p.limits.tilt_max):g} deg")
@@ -118,7 +168,7 @@ def simulate(scenario: str | Scenario, controller: str | None = None,
         "log_rate_hz": 1.0 / (log_every * dt),
         "params": json.dumps(p.to_dict(), sort_keys=True),
     }
-    return to_dataset(logs, n, attrs)
+    return _Run(logs, n, attrs, acc, acc_steps[: len(step_times)])
 
 
 _UNITS = {
@@ -146,7 +196,7 @@ def to_dataset(logs: LogBuffers, n: int, attrs: dict) -> xr.Dataset:
         "sigma_u": d["sigma_u"], "sigma_r": d["sigma_r"], "rho": d["rho"],
         "lambda_pr": d["lambda_pr"], "P_u": d["P_u"],
     }
-    data_vars = {k: ("time", np.ascontiguousarray(v), {"units": _UNITS[k]})
+    data_vars: dict[str, Any] = {k: ("time", np.ascontiguousarray(v), {"units": _UNITS[k]})
                  for k, v in data.items()}
     for name in ("u_ueq", "u_urob", "u_upt", "u_req", "u_rrob", "u_rpt", "u_rpr"):
         data_vars[name] = ("time", np.ascontiguousarray(d[name]),

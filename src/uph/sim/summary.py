@@ -1,0 +1,70 @@
+"""Metrics accumulated inside the compiled loop, so a run needs no stored trajectory.
+
+Raw SI accumulators; :func:`uph.analysis.metrics_from_summary` turns them into the same
+dictionary :func:`uph.analysis.metrics` computes from a logged Dataset. Integrals use the
+rectangle rule at the integration step (the Dataset path uses the trapezoid at the log rate).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from uph.control import autopilot
+from uph.model.plant import DELTA, PlantConstants
+from uph.model.rudder import rudder_rate
+
+ACC_NAMES = (
+    "itae_heading", "iae_heading", "max_abs_heading", "heading_last_out", "heading_ended_out",
+    "max_abs_over_rho", "itae_surge", "iae_surge", "max_abs_surge", "max_abs_delta",
+    "max_abs_delta_rate", "max_abs_thrust", "final_abs_heading",
+)
+"""Accumulator slots (SI: rad, m/s, s, N)."""
+N_ACC = len(ACC_NAMES)
+(A_ITAE_H, A_IAE_H, A_MAX_H, A_LAST_OUT_H, A_ENDED_OUT_H, A_MAX_RHO, A_ITAE_U, A_IAE_U,
+ A_MAX_U, A_MAX_DELTA, A_MAX_RATE, A_MAX_THRUST, A_FINAL_H) = range(N_ACC)
+
+
+def new_accumulators(n_surge_steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """(acc (N_ACC,), per-surge-step (n, 2): last time out of band from the step, ended out)."""
+    acc = np.zeros(N_ACC)
+    acc[A_LAST_OUT_H] = -1.0
+    steps = np.zeros((max(n_surge_steps, 1), 2))
+    steps[:, 0] = -1.0
+    return acc, steps
+
+
+@njit(cache=True)
+def accumulate(acc: np.ndarray, steps: np.ndarray, step_t: np.ndarray, step_band: np.ndarray,
+               band_h: float, t: float, dt: float, x: np.ndarray, diag: np.ndarray,
+               cmd: np.ndarray, thrust: float, pc: PlantConstants) -> None:
+    """Add the sample at time t (held over dt) to the accumulators."""
+    e = abs(diag[autopilot.D_E])
+    e_u = abs(diag[autopilot.D_EU])
+    acc[A_ITAE_H] += t * e * dt
+    acc[A_IAE_H] += e * dt
+    acc[A_MAX_H] = max(acc[A_MAX_H], e)
+    out_h = e > band_h
+    if out_h:
+        acc[A_LAST_OUT_H] = t
+    acc[A_ENDED_OUT_H] = 1.0 if out_h else 0.0
+    rho = diag[autopilot.D_RHO]
+    if rho > 0.0:
+        acc[A_MAX_RHO] = max(acc[A_MAX_RHO], e / rho)
+    acc[A_ITAE_U] += t * e_u * dt
+    acc[A_IAE_U] += e_u * dt
+    acc[A_MAX_U] = max(acc[A_MAX_U], e_u)
+    acc[A_MAX_DELTA] = max(acc[A_MAX_DELTA], abs(x[DELTA]))
+    rate = rudder_rate(x[DELTA], cmd[1], pc.t_d, pc.rate_max, pc.delta_max)
+    acc[A_MAX_RATE] = max(acc[A_MAX_RATE], abs(rate))
+    acc[A_MAX_THRUST] = max(acc[A_MAX_THRUST], abs(thrust))
+    acc[A_FINAL_H] = e
+    j = -1
+    for i in range(step_t.shape[0]):
+        if t >= step_t[i] - 1e-9:
+            j = i
+    if j >= 0:
+        out_u = e_u > step_band[j]
+        if out_u:
+            steps[j, 0] = t - step_t[j]
+        steps[j, 1] = 1.0 if out_u else 0.0
