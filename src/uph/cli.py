@@ -39,6 +39,20 @@ def _positive_float(name: str):  # type: ignore[no-untyped-def]
     return parse
 
 
+def _positive_int(name: str):  # type: ignore[no-untyped-def]
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            msg = f"{name} must be a whole number, got '{text}'"
+            raise argparse.ArgumentTypeError(msg) from None
+        if n <= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be positive, got '{text}'")
+        return n
+
+    return parse
+
+
 def _parse_sets(items: Sequence[str]) -> dict[str, float | str]:
     out: dict[str, float | str] = {}
     for item in items:
@@ -145,6 +159,19 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from uph.bench import cli_main
+
+    return int(cli_main(json_output=args.json, quick=args.quick))
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from uph.studies.sweep import cli_main
+
+    return int(cli_main(Path(args.study), out=Path(args.out) if args.out else None,
+                        scheduler=args.scheduler, workers=args.workers))
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``uph`` command."""
     parser = _Parser(prog="uph", description="Unmanned planing hull simulation and control.")
@@ -169,6 +196,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     lst = sub.add_parser("list", help="scenarios, controllers, models and parameter keys")
     lst.set_defaults(func=_cmd_list)
+
+    swp = sub.add_parser("sweep", help="Monte Carlo / parameter sweep study on Dask")
+    swp.add_argument("study", help="study file (TOML), see examples/study.toml")
+    swp.add_argument("--out", default=None, help="output directory (default: sweeps/STUDY)")
+    swp.add_argument("--scheduler", default=None, help="address of a running dask scheduler")
+    swp.add_argument("--workers", type=_positive_int("--workers"), default=None,
+                     help="local worker processes (default: all cores)")
+    swp.set_defaults(func=_cmd_sweep)
+
+    bench = sub.add_parser("bench", help="speed and memory benchmarks")
+    bench.add_argument("--json", action="store_true", help="print the results as JSON")
+    bench.add_argument("--quick", action="store_true", help="short horizons (smoke test)")
+    bench.set_defaults(func=_cmd_bench)
     return parser
 
 
