@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from uph.analysis.metrics import settling_time
 from uph.units import DEG
 
 RunKey = tuple[str, str, str]
@@ -55,6 +56,17 @@ def rise_time(ds: xr.Dataset, var: str, target: float, fraction: float = 0.98) -
         return float(t[0])
     y0, y1 = y[i - 1], y[i]
     return float(t[i - 1] + (fraction * target - y0) / (y1 - y0) * (t[i] - t[i - 1]))
+
+
+SINE_BAND_DEG = 0.1
+"""Band for the sine-tracking convergence of Fig. 9 (the notes' 0.1 deg)."""
+
+
+def convergence_time(ds: xr.Dataset, band_deg: float, t_end: float) -> float | None:
+    """Settling of the heading error into +-band_deg within [0, t_end) (python-control rule)."""
+    t, e = ds.time.values, ds.heading_error.values
+    st = settling_time(t, e, band_deg * DEG, t0=0.0, t1=t_end)
+    return None if st is None else round(st, 4)
 
 
 def tail_max_abs_deg(ds: xr.Dataset, var: str, seconds: float) -> float:
@@ -153,18 +165,18 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                             f"{faster} of {n} steps"))
 
     # Fig. 9: PTSMC_2nd settles heading about 4x faster than TSMC_2nd (sine)
-    a, b = _get(metrics, "paper-sine", "tsmc-2nd", model), _get(metrics, "paper-sine",
-                                                                  "ptsmc-2nd", model)
-    if a and b:
-        ta, tb = a["heading"]["settling_time_s"], b["heading"]["settling_time_s"]
-        if ta is not None and tb is not None and tb > 0:
-            r = ta / tb
+    ka, kb = ("paper-sine", "tsmc-2nd", model), ("paper-sine", "ptsmc-2nd", model)
+    if ka in runs and kb in runs:
+        conv_a, conv_b = (convergence_time(runs[k], SINE_BAND_DEG, 20.0) for k in (ka, kb))
+        if conv_a is not None and conv_b is not None and conv_b > 0:
+            r = conv_a / conv_b
             status = REPRODUCED if 3.0 <= r <= 5.0 else PARTIAL if r > 1.2 else NOT_REPRODUCED
         else:
             r, status = math.nan, NOT_REPRODUCED
         c.append(_claim("fig9-heading-4x-faster", 4.0, r, model, status,
-                        "heading settling (2 % of the 30 deg amplitude) TSMC_2nd/PTSMC_2nd; "
-                        "reproduced in [3, 5], partial above 1.2"))
+                        f"time for |e| to settle into {SINE_BAND_DEG} deg before the 20 s speed "
+                        f"step, TSMC_2nd ({conv_a} s) / PTSMC_2nd ({conv_b} s); reproduced in [3, 5], "
+                        "partial above 1.2 (the paper gives no criterion)"))
 
     # Fig. 5: the rudder reaches 30 deg in about 4.5 s
     kr = ("rudder-step", "open-loop", model)

@@ -1,0 +1,247 @@
+"""The autopilots (uph.control): purity, closed-loop behaviour on the plant, the stand-alone
+interface against the simulator, the gamma switch and input validation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import uph
+import uph.analysis
+from uph.control import (
+    PAPER_CONTROLLERS,
+    Measurement,
+    Reference,
+    autopilot,
+    controller_constants,
+    make,
+)
+from uph.errors import ParameterError
+from uph.scenarios import get_scenario, reference_at
+from uph.units import DEG, KNOT
+
+PROPS = settings(max_examples=25, deadline=None)
+
+P = uph.params.load("paper")
+CONTROLLERS = {cid: make(cid, P) for cid in (*PAPER_CONTROLLERS, "open-loop")}
+
+
+# ------------------------------------------------------------------------- purity
+
+finite = st.floats(-1.0, 1.0)
+
+
+@st.composite
+def tick_inputs(draw):
+    t = draw(st.floats(0.001, 100.0))
+    eta = [draw(finite) * 10.0, draw(finite) * 10.0, draw(finite) * 0.1,
+           draw(finite) * 0.3, draw(finite) * 0.3, draw(finite) * math.pi]
+    nu = [draw(st.floats(0.0, 15.0)), draw(finite), draw(finite) * 0.3,
+          draw(finite) * 0.5, draw(finite) * 0.5, draw(finite) * 0.5]
+    delta = draw(finite) * 0.5
+    meas = np.array([t, *eta, *nu, delta])
+    ref = np.array([draw(st.floats(0.0, 13.0)), draw(finite), draw(finite) * math.pi,
+                    draw(finite) * 0.1, draw(finite) * 0.02, draw(finite) * 0.01])
+    started = draw(st.booleans())
+    state = np.array([draw(finite) * 5.0, draw(finite) * 0.2, draw(st.floats(0.0, 1500.0)),
+                      t - 1e-3, 1.0 if started else 0.0])
+    return state, meas, ref
+
+
+@pytest.mark.parametrize("cid", [*PAPER_CONTROLLERS, "open-loop"])
+@PROPS
+@given(tick_inputs())
+def test_step_is_pure(cid, inputs):
+    state, meas, ref = inputs
+    ctrl = CONTROLLERS[cid]
+    copies = (state.copy(), meas.copy(), ref.copy())
+    cmd1, new1, diag1 = ctrl.step(state, meas, ref)
+    # the arguments are untouched and a fresh state comes back
+    for before, after in zip(copies, (state, meas, ref), strict=True):
+        np.testing.assert_array_equal(before, after)
+    assert new1 is not state
+    assert new1.shape == (autopilot.N_STATE,)
+    assert new1[autopilot.S_TIME] == meas[0] and new1[autopilot.S_STARTED] == 1.0
+    # same inputs, same outputs (no hidden state)
+    cmd2, new2, diag2 = ctrl.step(state, meas, ref)
+    assert cmd1 == cmd2
+    np.testing.assert_array_equal(new1, new2)
+    assert diag1 == diag2
+    assert all(math.isfinite(v) for v in (cmd1.thrust, cmd1.rudder, *new1, *diag1.values()))
+    # the dataclass interface is the same function
+    m = Measurement(t=meas[0], eta=meas[1:7], nu=meas[7:13], delta=meas[13])
+    r = Reference(u_d=ref[0], u_d_dot=ref[1], psi_d=ref[2], psi_d_dot=ref[3],
+                  psi_d_ddot=ref[4], psi_d_dddot=ref[5])
+    cmd3, new3, _ = ctrl.step(state, m, r)
+    assert cmd3 == cmd1
+    np.testing.assert_array_equal(new3, new1)
+    if cid != "open-loop":
+        assert abs(cmd1.rudder) <= P.rudder.delta_max
+
+
+def test_state_evolves_between_ticks():
+    """What a tick remembers is in the returned state: the integral and previous thrust."""
+    ctrl = CONTROLLERS["pptsmc-2nd"]
+    s0 = ctrl.initial_state()
+    np.testing.assert_array_equal(s0, np.zeros(autopilot.N_STATE))
+    m0 = Measurement(t=0.0, eta=[0.0] * 6, nu=[0.0] * 6, delta=0.0)
+    ref = Reference(u_d=15 * KNOT, psi_d=30 * DEG)
+    cmd0, s1, diag0 = ctrl.step(s0, m0, ref)
+    assert cmd0.thrust > 0.0 and cmd0.rudder > 0.0
+    assert diag0["P_u"] == P.controller.P_min  # not started: floor
+    m1 = Measurement(t=1e-3, eta=[0.0] * 6, nu=[0.0] * 6, delta=0.0)
+    _, s2, diag1 = ctrl.step(s1, m1, ref)
+    assert diag1["P_u"] == pytest.approx(min(cmd0.thrust, P.thrust.max))
+    assert s2[autopilot.S_INTEGRAL] > s1[autopilot.S_INTEGRAL] == 0.0
+
+
+# ------------------------------------------------------------- closed loop, paper-step
+
+
+@pytest.fixture(scope="module")
+def step_runs():
+    return {cid: uph.simulate("paper-step", controller=cid, model="paper", duration=60.0)
+            for cid in PAPER_CONTROLLERS}
+
+
+@pytest.mark.parametrize("cid", ["tsmc-2nd", "ptsmc-2nd", "pptsmc-2nd"])
+def test_second_order_heading_laws_settle(step_runs, cid):
+    ds = step_runs[cid]
+    t, e = ds.time.values, ds.heading_error.values
+    assert e[0] == pytest.approx(30 * DEG)
+    band = 0.02 * 30 * DEG
+    assert np.all(np.abs(e[t >= 15.0]) < band)
+    settle = uph.analysis.settling_time(t, e, band)
+    assert settle is not None and settle < 15.0
+    overshoot = max(0.0, -float(e.min()))  # e = psi_d - psi goes negative past the target
+    assert overshoot < 5 * DEG
+    assert np.all(np.isfinite(ds.nu.values))
+
+
+def test_first_order_heading_law_oscillates(step_runs):
+    """TSMC_1st ignores the rudder lag and keeps oscillating (Fig. 7, E-F10)."""
+    ds = step_runs["tsmc-1st"]
+    t, e = ds.time.values, ds.heading_error.values
+    tail = e[t >= 40.0]
+    assert np.abs(tail).max() > 2 * DEG
+    # sustained swings across zero: alternations between e > +1 deg and e < -1 deg
+    level = np.where(tail > DEG, 1, np.where(tail < -DEG, -1, 0))
+    level = level[level != 0]
+    assert np.count_nonzero(np.diff(level)) >= 6
+    assert uph.analysis.settling_time(t, e, 0.02 * 30 * DEG) is None
+
+
+def test_ptsmc_surge_settles_faster_than_tsmc(step_runs):
+    band = 0.02 * 15 * KNOT
+    times = {}
+    for cid in ("tsmc-2nd", "ptsmc-2nd"):
+        ds = step_runs[cid]
+        times[cid] = uph.analysis.settling_time(ds.time.values, ds.surge_error.values, band)
+        assert times[cid] is not None
+    assert times["ptsmc-2nd"] < times["tsmc-2nd"]
+    assert times["tsmc-2nd"] < 5.0
+
+
+@pytest.mark.parametrize("model", ["paper", "physical"])
+def test_prescribed_funnel_holds(model):
+    ds = uph.simulate("paper-porpoising", controller="pptsmc-2nd", model=model)
+    e, rho = ds.heading_error.values, ds.rho.values
+    assert e[0] == 0.0  # starts inside the funnel
+    assert rho[0] == pytest.approx(P.controller.rho_0)
+    assert np.all(np.abs(e) < rho)
+
+
+# --------------------------------------------- simulator vs the stand-alone interface
+
+
+def test_standalone_controller_reproduces_the_simulator_commands():
+    ds = uph.simulate("paper-sine", controller="pptsmc-2nd", duration=2.0, log_rate_hz=1000.0)
+    assert ds.attrs["control_rate_hz"] == pytest.approx(1000.0)
+    t = ds.time.values
+    assert t.size == 2001 and np.allclose(np.diff(t), 1e-3)
+    ctrl = make("pptsmc-2nd", uph.params.load("paper"))
+    rc = get_scenario("paper-sine").reference_constants()
+    eta, nu, delta = ds.eta.values, ds.nu.values, ds.delta.values
+    d_max = P.rudder.delta_max
+    state = ctrl.initial_state()
+    ref = np.zeros(autopilot.N_REF)
+    thrust, rudder = np.empty(t.size), np.empty(t.size)
+    for i in range(t.size):
+        reference_at(float(t[i]), rc, ref)
+        meas = np.concatenate(([t[i]], eta[i], nu[i], [delta[i]]))
+        cmd, state, _ = ctrl.step(state, meas, ref.copy())
+        thrust[i] = cmd.thrust
+        rudder[i] = min(max(cmd.rudder, -d_max), d_max)
+    # references: the sine's analytic value
+    np.testing.assert_allclose(ds.psi_ref.values, 30 * DEG * np.sin(0.157 * t), rtol=0,
+                               atol=1e-15)
+    np.testing.assert_allclose(thrust, ds.thrust_cmd.values, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(rudder, ds.delta_cmd.values, rtol=1e-9, atol=1e-15)
+    assert np.ptp(rudder) > 0.0 and np.ptp(thrust) > 0.0  # not a trivial comparison
+
+
+# ---------------------------------------------------------------------- gamma switch
+
+
+def test_gamma_rule_theory_and_table():
+    theory = controller_constants("pptsmc-2nd", P.replace({"controller.gamma_rule": "theory"}))
+    assert theory.gamma_u == pytest.approx(0.6)
+    assert theory.gamma_r == pytest.approx(0.9)
+    table = controller_constants("pptsmc-2nd", P.replace({"controller.gamma_rule": "table"}))
+    assert (table.gamma_u, table.gamma_r) == (0.5, 0.5)
+    default = controller_constants("pptsmc-2nd", P)
+    assert (default.gamma_u, default.gamma_r) == (0.5, 0.5)
+
+
+def test_gamma_rule_invalid():
+    with pytest.raises(ParameterError, match="gamma_rule"):
+        P.replace({"controller.gamma_rule": "paper"})
+
+
+# ----------------------------------------------------------------------- bad input
+
+
+@pytest.mark.parametrize(("override", "pattern"), [
+    ({"controller.kappa_r": 95.0}, r"controller\.kappa_r.*\(0, 90\) deg"),
+    ({"controller.kappa_r": 90.0}, r"controller\.kappa_r.*\(0, 90\) deg"),
+    ({"controller.kappa_r": 0.0}, r"controller\.kappa_r.*\(0, 90\) deg"),
+    ({"controller.kappa_r": -10.0}, r"controller\.kappa_r.*\(0, 90\) deg"),
+    ({"controller.p_r": 0.0}, r"controller\.p_r.*\(0, 1\]"),
+    ({"controller.p_r": 1.5}, r"controller\.p_r.*\(0, 1\]"),
+    ({"controller.gamma_r": 1.0}, r"controller\.gamma_r.*\(0, 1\)"),
+    ({"controller.gamma_r": 0.0}, r"controller\.gamma_r.*\(0, 1\)"),
+    ({"controller.rho_ss": 30.0}, r"controller\.rho_ss.*controller\.rho_0"),
+    ({"controller.rho_ss": 45.0}, r"controller\.rho_ss.*controller\.rho_0"),
+    ({"controller.c_r1": 0.0}, r"controller\.c_r1.*\(0, inf\)"),
+    ({"controller.c_r1": -2.0}, r"controller\.c_r1.*\(0, inf\)"),
+    ({"controller.T_cr": 0.0}, r"controller\.T_cr.*\(0, inf\)"),
+    ({"controller.T_cr": -3.0}, r"controller\.T_cr.*\(0, inf\)"),
+    ({"controller.alpha_1": 9 / 16}, r"controller\.alpha_1.*eq \(48\)"),
+    ({"controller.alpha_2": 0.6}, r"controller\.alpha_1.*eq \(48\)"),
+])
+def test_bad_controller_parameters(override, pattern):
+    with pytest.raises(ParameterError, match=pattern) as info:
+        P.replace(override)
+    assert "\n" not in str(info.value)
+
+
+def test_edge_values_are_accepted():
+    assert P.replace({"controller.p_r": 1.0}).controller.p_r == 1.0
+    assert P.replace({"controller.kappa_r": 89.0}).controller.kappa_r == pytest.approx(89 * DEG)
+    # eq (48) satisfied by a consistent pair
+    a2 = 0.75
+    q = P.replace({"controller.alpha_2": a2, "controller.alpha_1": a2 / (2 - a2)})
+    assert q.controller.alpha_1 == pytest.approx(0.6)
+
+
+def test_unknown_controller_lists_the_allowed_ids():
+    with pytest.raises(ParameterError) as info:
+        make("smc-3rd", P)
+    msg = str(info.value)
+    assert "smc-3rd" in msg and "\n" not in msg
+    for cid in PAPER_CONTROLLERS:
+        assert cid in msg

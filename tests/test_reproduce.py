@@ -1,0 +1,211 @@
+"""`uph reproduce` end to end: files, golden metrics, claims recomputed, determinism,
+dt convergence, atomic output and bad --out."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import uph
+from uph.analysis import evaluate_claims, metrics
+from uph.cli import main
+from uph.control import PAPER_CONTROLLERS
+from uph.reproduce import reproduce
+from uph.scenarios import PAPER_SCENARIOS
+
+GOLDEN = Path(__file__).parent / "golden" / "metrics.json"
+MODELS = ("paper", "physical")
+FIGURES = ("fig05-rudder", "fig06-step-surge", "fig07-step-heading", "fig08-sine-surge",
+           "fig09-sine-heading", "fig10-porpoising-surge", "fig11-porpoising-heading")
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    out = tmp_path_factory.mktemp("results")
+    doc = reproduce(out, progress=False)
+    return out, doc
+
+
+def _leaves(d, prefix=""):
+    if isinstance(d, dict):
+        for k, v in d.items():
+            yield from _leaves(v, f"{prefix}.{k}")
+    elif isinstance(d, list):
+        for i, v in enumerate(d):
+            yield from _leaves(v, f"{prefix}[{i}]")
+    else:
+        yield prefix, d
+
+
+def test_files_of_the_contract(reproduced):
+    out, doc = reproduced
+    assert (out / "report.html").is_file()
+    assert (out / "metrics.json").is_file()
+    for model in MODELS:
+        for fig in FIGURES:
+            png = out / "figures" / f"{fig}-{model}.png"
+            assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
+    for model in MODELS:
+        for sc in PAPER_SCENARIOS:
+            for c in PAPER_CONTROLLERS:
+                nc = out / "runs" / f"{sc}__{c}__{model}.nc"
+                assert nc.is_file(), nc
+    assert not list(out.rglob(".*.tmp")) and not list(out.rglob(".*.nc"))
+
+
+def test_metrics_json_shape(reproduced):
+    out, doc = reproduced
+    on_disk = json.loads((out / "metrics.json").read_text())
+    assert on_disk == doc
+    assert on_disk["uph_version"] == uph.__version__
+    run = next(r for r in on_disk["runs"] if r["scenario"] == "paper-porpoising"
+               and r["controller"] == "pptsmc-2nd" and r["model"] == "paper")
+    assert set(run) >= {"scenario", "controller", "model", "dt_s", "duration_s", "heading",
+                        "surge", "rudder", "thrust", "prescribed_bound"}
+    assert set(run["heading"]) >= {"itae_deg_s", "iae_deg_s", "max_abs_error_deg",
+                                   "settling_time_s", "overshoot_deg"}
+    assert set(run["surge"]) >= {"itae_kn_s", "max_abs_error_kn", "settling_time_s"}
+    assert run["dt_s"] == 0.001 and run["duration_s"] == 300.0
+    for claim in on_disk["claims"]:
+        assert set(claim) == {"id", "paper", "measured", "model", "status", "note"}
+        assert claim["status"] in {"reproduced", "partial", "not-reproduced", "not-run"}
+    ids = {c["id"] for c in on_disk["claims"]}
+    assert {"table5-itae-ratio", "table5-max-error-ratio", "fig11d-within-5deg",
+            "fig7-tsmc1st-oscillates", "fig6-surge-ptsmc-faster", "fig8-surge-ptsmc-faster",
+            "fig9-heading-4x-faster", "fig5-rudder-4.5s", "fig11b-tsmc2nd-unstable",
+            "predefined-time-heading", "predefined-time-surge"} <= ids
+
+
+def test_golden_metrics(reproduced):
+    _, doc = reproduced
+    golden = json.loads(GOLDEN.read_text())
+    assert len(doc["runs"]) == len(golden["runs"])
+    for got, want in zip(doc["runs"], golden["runs"], strict=True):
+        key = (want["scenario"], want["controller"], want["model"])
+        assert (got["scenario"], got["controller"], got["model"]) == key
+        for (path, a), (_, b) in zip(_leaves(got), _leaves(want), strict=True):
+            if isinstance(b, float) and isinstance(a, float):
+                assert a == pytest.approx(b, rel=1e-3, abs=1e-3), (key, path)
+            else:
+                assert a == b, (key, path)
+    assert [(c["id"], c["model"], c["status"]) for c in doc["claims"]] == [
+        (c["id"], c["model"], c["status"]) for c in golden["claims"]]
+
+
+def test_claims_recomputed_from_the_written_runs(reproduced):
+    out, doc = reproduced
+    runs = {}
+    for nc in sorted((out / "runs").glob("*.nc")):
+        sc, c, m = nc.stem.split("__")
+        with xr.open_dataset(nc, engine="scipy") as ds:
+            runs[(sc, c, m)] = ds.load()
+    per_run = {k: metrics(ds) for k, ds in runs.items()}
+    claims = evaluate_claims(per_run, runs, MODELS)
+    assert claims == doc["claims"]
+
+
+def test_table5_claim_is_the_ratio_of_the_runs(reproduced):
+    _, doc = reproduced
+    for model in MODELS:
+        get = {(r["controller"]): r for r in doc["runs"]
+               if r["scenario"] == "paper-porpoising" and r["model"] == model}
+        ratio = get["pptsmc-2nd"]["heading"]["itae_deg_s"] / get["ptsmc-2nd"]["heading"][
+            "itae_deg_s"]
+        claim = next(c for c in doc["claims"]
+                     if c["id"] == "table5-itae-ratio" and c["model"] == model)
+        assert claim["measured"] == pytest.approx(ratio, rel=1e-5)
+        expected = ("reproduced" if abs(ratio - 0.78) <= 0.1
+                    else "partial" if ratio < 1 else "not-reproduced")
+        assert claim["status"] == expected
+
+
+def test_report_is_self_contained(reproduced):
+    out, _ = reproduced
+    html = (out / "report.html").read_text()
+    assert "http://" not in html and "https://" not in html
+    assert "Table 5" in html
+    assert len(re.findall(r'src="data:image/png;base64,', html)) >= 2 * len(FIGURES)
+    for claim in ("table5-itae-ratio", "fig7-tsmc1st-oscillates"):
+        assert claim in html
+
+
+def test_fitted_gain_reproduces_its_one_number(reproduced):
+    """The paper model's only fitted number: PTSMC_2nd max |e| = 7.02 deg (Table 5)."""
+    _, doc = reproduced
+    run = next(r for r in doc["runs"] if r["scenario"] == "paper-porpoising"
+               and r["controller"] == "ptsmc-2nd" and r["model"] == "paper")
+    assert run["heading"]["max_abs_error_deg"] == pytest.approx(7.02, abs=0.01)
+
+
+def test_deterministic_metrics_json(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    for d in (a, b):
+        assert main(["reproduce", "--out", str(d), "--model", "paper"]) == 0
+    assert (a / "metrics.json").read_bytes() == (b / "metrics.json").read_bytes()
+    assert (a / "report.html").read_bytes() == (b / "report.html").read_bytes()
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_halving_dt_moves_table5_metrics_less_than_1_percent(model):
+    for c in ("ptsmc-2nd", "pptsmc-2nd"):
+        coarse = metrics(uph.simulate("paper-porpoising", controller=c, model=model, dt=1e-3))
+        fine = metrics(uph.simulate("paper-porpoising", controller=c, model=model, dt=5e-4))
+        for key in ("itae_deg_s", "max_abs_error_deg"):
+            a, b = coarse["heading"][key], fine["heading"][key]
+            assert abs(a - b) <= 0.01 * abs(b), (c, key, a, b)
+
+
+def test_interrupted_reproduce_leaves_no_partial_file_and_reruns(tmp_path, monkeypatch):
+    import uph.reproduce as rep
+
+    out = tmp_path / "res"
+    calls = {"n": 0}
+    real = rep.write_netcdf
+
+    def flaky(ds, target):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return real(ds, target)
+
+    monkeypatch.setattr(rep, "write_netcdf", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        reproduce(out, models=("paper",), progress=False)
+    leftovers = [p for p in out.rglob("*") if p.is_file()]
+    assert len(leftovers) == 2  # the two runs written before the interruption
+    for nc in leftovers:
+        with xr.open_dataset(nc, engine="scipy") as ds:
+            assert ds.sizes["time"] > 0
+    monkeypatch.setattr(rep, "write_netcdf", real)
+    doc = reproduce(out, models=("paper",), progress=False)
+    assert len(list((out / "runs").glob("*.nc"))) == len(doc["runs"])
+
+
+def test_out_is_an_existing_file(tmp_path, capsys):
+    f = tmp_path / "taken"
+    f.write_text("x")
+    assert main(["reproduce", "--out", str(f)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not a directory" in err[0]
+    assert f.read_text() == "x"
+
+
+def test_out_unwritable(capsys):
+    assert main(["reproduce", "--out", "/proc/uph-results"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--out" in err[0]
+
+
+def test_no_nan_in_metrics(reproduced):
+    _, doc = reproduced
+    for run in doc["runs"]:
+        for path, v in _leaves(run):
+            if isinstance(v, float):
+                assert math.isfinite(v), path
+    assert np.isfinite([c["measured"] for c in doc["claims"] if c["measured"] is not None]).all()
