@@ -73,7 +73,9 @@ def test_metrics_json_shape(reproduced):
     assert set(run["surge"]) >= {"itae_kn_s", "max_abs_error_kn", "settling_time_s"}
     assert run["dt_s"] == 0.001 and run["duration_s"] == 300.0
     for claim in on_disk["claims"]:
-        assert set(claim) == {"id", "paper", "measured", "model", "status", "note"}
+        assert set(claim) == {"id", "paper", "measured", "model", "status", "note",
+                              "depends_on"}
+        assert claim["depends_on"]
         assert claim["status"] in {"reproduced", "partial", "not-reproduced", "not-run"}
     ids = {c["id"] for c in on_disk["claims"]}
     assert {"table5-itae-ratio", "table5-max-error-ratio", "fig11d-within-5deg",

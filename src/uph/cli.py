@@ -64,10 +64,10 @@ def _parse_sets(items: Sequence[str]) -> dict[str, float | str]:
 
 
 def _check_output_file(path: Path, suffix: str) -> None:
-    if path.suffix != suffix:
-        raise ParameterError(f"--out '{path}': expected a {suffix} file name")
     if path.is_dir():
         raise ParameterError(f"--out '{path}': is a directory, expected a {suffix} file")
+    if path.suffix != suffix:
+        raise ParameterError(f"--out '{path}': expected a {suffix} file name")
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise ParameterError(f"--out '{path}': directory '{parent}' does not exist")
@@ -215,7 +215,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``uph`` console script."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, or a usage error already printed as one line
+        return int(exc.code or 0)
     try:
         return int(args.func(args))
     except ParameterError as exc:

@@ -62,7 +62,7 @@ SENSITIVITY: dict[str, tuple[tuple[str, Callable[[Any], float]], ...]] = {
         ("rudder.t_d", lambda p: 0.5), ("rudder.t_d", lambda p: 1.8),
         ("disturbance.heading_coupling", lambda p: 0.5 * p.disturbance.heading_coupling),
         ("disturbance.heading_coupling", lambda p: 1.5 * p.disturbance.heading_coupling),
-        ("restoring.K_55", lambda p: 430.0), ("restoring.K_55", lambda p: 1100.0),
+        ("damping.D_66", lambda p: 0.1), ("damping.D_66", lambda p: 3.6),
     ),
     "physical": (
         ("rudder.t_d", lambda p: 0.5), ("rudder.t_d", lambda p: 1.8),

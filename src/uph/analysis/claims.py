@@ -22,12 +22,36 @@ RunKey = tuple[str, str, str]
 REPRODUCED, PARTIAL, NOT_REPRODUCED, NOT_RUN = "reproduced", "partial", "not-reproduced", "not-run"
 
 
+DEPENDS_ON: dict[str, str] = {
+    "table5-itae-ratio": "how the pitching moment reaches heading (paper: one fitted gain "
+    "kappa_c on D_q(u); physical: 6-DOF coupling only) and the corrected sign of (62); in the "
+    "sliding phase (47) the error ignores c_r4, so u_rpr can only speed up reaching",
+    "table5-max-error-ratio": "as table5-itae-ratio",
+    "fig11d-within-5deg": "as table5-itae-ratio; PTSMC_2nd's 7.02 deg is the fitted number",
+    "fig11b-tsmc2nd-unstable": "the injected disturbance's size (kappa_c); TSMC_2nd turns "
+    "unstable only at about 3 times the fitted kappa_c",
+    "fig7-tsmc1st-oscillates": "our TSMC_1st design (E-F10: the paper never prints it) and "
+    "t_d = 0.9 s",
+    "fig6-surge-ptsmc-faster": "Table 4 surge gains in SI units (E-E4)",
+    "fig8-surge-ptsmc-faster": "the step times 0/20/40/60 s (E-G4)",
+    "fig9-heading-4x-faster": "the settling criterion (not given); the predefined term only "
+    "speeds up reaching sigma = 0, the sliding phase is the same for both laws (notes 2.H)",
+    "fig5-rudder-4.5s": "the actuator structure and t_d, which were chosen from this claim",
+    "predefined-time-heading": "gamma_r (Table 4's 0.5 bounds the term alone by 72 s, E-D5)",
+    "predefined-time-surge": "the surge drag left in d_u exceeds c_u3, so sigma_u cannot reach "
+    "0 (E-D7, E-E1)",
+    "fig10-surge-unchanged": "where D_q acts: it never enters the surge channel in either model",
+}
+"""For each claim, the reading of the paper its outcome depends on (shown in the report)."""
+
+
 def _claim(cid: str, paper: float | None, measured: float | None, model: str, status: str,
            note: str) -> dict[str, Any]:
     return {"id": cid, "paper": paper,
             "measured": None if measured is None or not math.isfinite(measured)
             else float(f"{measured:.6g}"),
-            "model": model, "status": status, "note": note}
+            "model": model, "status": status, "note": note,
+            "depends_on": DEPENDS_ON.get(cid, "")}
 
 
 def _ratio_status(measured: float, paper: float, tol: float) -> str:

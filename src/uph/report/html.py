@@ -249,9 +249,12 @@ def _claims(metrics_doc: Mapping[str, Any]) -> str:
         return '<p class="note">No claims were checked.</p>'
     rows = [[f"<code>{_esc(c.get('id', ''))}</code>", _esc(_num(c.get("model"))),
              _esc(_num(c.get("paper"))), _esc(_num(c.get("measured"))),
-             _status_badge(c.get("status")), _esc(c.get("note") or "")] for c in claims]
-    return _table(["id", "model", "paper", "measured", "status", "note"], rows,
-                  [False, False, True, True, False, False])
+             _status_badge(c.get("status")), _esc(c.get("note") or ""),
+             "" if c.get("status") == "reproduced" else _esc(c.get("depends_on") or "")]
+            for c in claims]
+    return _table(["id", "model", "paper", "measured", "status", "rule",
+                   "not reproduced? it depends on"], rows,
+                  [False, False, True, True, False, False, False])
 
 
 def _figure_model(path: Path, stem: str) -> str:
@@ -316,7 +319,10 @@ def _sensitivity(sensitivity: Sequence[Mapping[str, Any]]) -> str:
         rows.append(row)
     note = ("<p class=\"note\">Ratios P&amp;PTSMC_2nd / PTSMC_2nd of the Table 5 quantities "
             f"when one parameter is changed (paper: {PAPER_TABLE5['itae_ratio']:.2f} and "
-            f"{PAPER_TABLE5['max_ratio']:.2f}; — where a run diverged).</p>")
+            f"{PAPER_TABLE5['max_ratio']:.2f}; — where a run diverged). A parameter the "
+            "controllers know exactly (t_d, x_delta) cancels in the model inversion and moves "
+            "nothing; the plant-only ones (kappa_c, D_66, K_55) show what the ratios hang on."
+            "</p>")
     numeric = [False] * (len(header) - 2) + [True, True]
     return note + "\n" + _table(header, rows, numeric)
 

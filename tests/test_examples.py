@@ -1,0 +1,31 @@
+"""The examples run (as python-control runs its examples in CI)."""
+
+from __future__ import annotations
+
+import runpy
+from pathlib import Path
+
+import numpy as np
+
+import uph
+from uph.units import DEG
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def test_boat_loop_drives_the_controller_without_a_simulator(capsys):
+    mod = runpy.run_path(str(EXAMPLES / "boat_loop.py"))
+    log = mod["main"](EXAMPLES / "data" / "measurements.csv")
+    t, thrust, rudder = np.array(log).T
+    assert len(log) == 501 and np.allclose(np.diff(t), 0.02)
+    assert np.all(np.abs(rudder) <= 30.0 * DEG + 1e-12)
+    assert np.all(np.isfinite(thrust))
+    # after the start-up transient the boat tracks 10 kn: thrust near R(10 kn) = 110 N
+    assert 80.0 < np.median(thrust[t > 5.0]) < 140.0
+    assert "thrust" in capsys.readouterr().out
+
+
+def test_recorded_measurements_match_the_simulator():
+    rows = np.loadtxt(EXAMPLES / "data" / "measurements.csv", delimiter=",", skiprows=1)
+    ds = uph.simulate("paper-sine", controller="pptsmc-2nd", duration=10.0, log_rate_hz=50.0)
+    assert np.allclose(rows[:, 6], ds.psi.values, atol=1e-8)
