@@ -199,8 +199,8 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
             r, status = math.nan, NOT_REPRODUCED
         c.append(_claim("fig9-heading-4x-faster", 4.0, r, model, status,
                         f"time for |e| to settle into {SINE_BAND_DEG} deg before the 20 s speed "
-                        f"step, TSMC_2nd ({conv_a} s) / PTSMC_2nd ({conv_b} s); reproduced in [3, 5], "
-                        "partial above 1.2 (the paper gives no criterion)"))
+                        f"step, TSMC_2nd ({conv_a} s) / PTSMC_2nd ({conv_b} s); reproduced in "
+                        "[3, 5], partial above 1.2 (the paper gives no criterion)"))
 
     # Fig. 5: the rudder reaches 30 deg in about 4.5 s
     kr = ("rudder-step", "open-loop", model)

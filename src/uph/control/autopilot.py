@@ -21,7 +21,6 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from uph.control.heading import (
     first_order_acceleration,
@@ -35,6 +34,7 @@ from uph.control.heading import (
 )
 from uph.control.surge import surge_coupling, surge_integrand, surge_law
 from uph.control.terms import funnel
+from uph.jit import kernel
 from uph.model.kinematics import heading_rate
 
 N_MEAS = 14
@@ -110,7 +110,7 @@ class ControllerConstants(NamedTuple):
     schedule_rudder: np.ndarray
 
 
-@njit(cache=True)
+@kernel
 def wrap_angle(a: float) -> float:
     """Wrap an angle into (-pi, pi] (E-F3)."""
     two_pi = 2.0 * math.pi
@@ -118,24 +118,24 @@ def wrap_angle(a: float) -> float:
     return math.pi if w == -math.pi else w
 
 
-@njit(cache=True)
-def _schedule_value(t: float, times: np.ndarray, values: np.ndarray) -> float:
-    """Piecewise-constant value at t: values[i] for times[i] <= t < times[i+1]."""
+@kernel
+def _schedule_index(t: float, times: np.ndarray) -> int:
+    """Index i of the piecewise-constant schedule entry in force: times[i] <= t < times[i+1]."""
     k = 0
     for i in range(times.shape[0]):
         if t >= times[i]:
             k = i
-    return values[k]
+    return k
 
 
-@njit(cache=True)
+@kernel
 def initial_state(out: np.ndarray) -> None:
     """Write the controller's starting state (integral zero, not started) into ``out``."""
     for i in range(N_STATE):
         out[i] = 0.0
 
 
-@njit(cache=True)
+@kernel
 def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
          cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
     """One controller tick: write the command, the next state and the diagnostics.
@@ -152,73 +152,77 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
     cmd, new_state, diag : ndarray
         Outputs (N_CMD,), (N_STATE,), (N_DIAG,).
     """
+    # Inputs are read into locals first and outputs written together at the end: every
+    # array is then touched outside the branches, which lets numba drop its reference
+    # counting on them (a measurable part of a 1 us simulation step; see uph.jit).
     t = meas[0]
     phi, theta, psi = meas[4], meas[5], meas[6]
     u, v, w = meas[7], meas[8], meas[9]
     p, q, r = meas[10], meas[11], meas[12]
     delta = meas[13]
-    for i in range(N_DIAG):
-        diag[i] = 0.0
-    started = state[S_STARTED] > 0.5
-    dt = t - state[S_TIME] if started else 0.0
+    u_d, u_d_dot = ref[0], ref[1]
+    psi_d, psi_d_dot, psi_d_ddot, psi_d_dddot = ref[2], ref[3], ref[4], ref[5]
+    integral, psi_dot_prev, thrust_prev = state[S_INTEGRAL], state[S_PSI_DOT], state[S_THRUST]
+    t_prev, started = state[S_TIME], state[S_STARTED] > 0.5
+    dt = t - t_prev if started else 0.0
+    k = _schedule_index(t, cc.schedule_t)
+    scheduled_thrust, scheduled_rudder = cc.schedule_thrust[k], cc.schedule_rudder[k]
 
     # Heading rate from the Euler kinematics (eq 1), not r (E-A7); its derivative by
     # backward difference, as an AHRS-fed autopilot would form it.
     psi_dot = heading_rate(phi, theta, q, r)
-    psi_ddot = (psi_dot - state[S_PSI_DOT]) / dt if dt > 0.0 else 0.0
+    psi_ddot = (psi_dot - psi_dot_prev) / dt if dt > 0.0 else 0.0
 
-    e_u = ref[0] - u
-    sigma_u = e_u + state[S_INTEGRAL]
-    e = wrap_angle(ref[2] - psi)
-    de = ref[3] - psi_dot
-    dde = ref[4] - psi_ddot
-    P_u = max(state[S_THRUST], cc.P_min) if started else cc.P_min
+    e_u = u_d - u
+    sigma_u = e_u + integral
+    e = wrap_angle(psi_d - psi)
+    de = psi_d_dot - psi_dot
+    dde = psi_d_ddot - psi_ddot
+    P_u = max(thrust_prev, cc.P_min) if started else cc.P_min
     b = cc.x_delta * P_u / cc.I_z
 
     rho = funnel(t, cc.rho_0, cc.rho_ss, cc.a_r)
+    lam = u_eq = u_rob = u_pt = u_req = u_rrob = u_rpt = u_rpr = 0.0
     if cc.open_loop > 0.5:
-        thrust = _schedule_value(t, cc.schedule_t, cc.schedule_thrust)
-        rudder = _schedule_value(t, cc.schedule_t, cc.schedule_rudder)
+        thrust = scheduled_thrust
+        rudder = scheduled_rudder
         sigma_r = 0.0
     else:
         f_u = surge_coupling(v, w, p, q, r, cc.x_g, cc.y_g, cc.z_g)
-        u_eq, u_rob, u_pt = surge_law(sigma_u, e_u, ref[1], f_u, cc.c_u1, cc.c_u2, cc.c_u3,
+        u_eq, u_rob, u_pt = surge_law(sigma_u, e_u, u_d_dot, f_u, cc.c_u1, cc.c_u2, cc.c_u3,
                                       cc.k_u1, cc.k_u2, cc.eps_u, cc.surge_pt, cc.p_u, cc.T_cu,
                                       cc.gamma_u)
         thrust = cc.mass * (u_eq + u_rob + u_pt)
-        diag[D_UUEQ], diag[D_UUROB], diag[D_UUPT] = u_eq, u_rob, u_pt
         if cc.heading_order < 1.5:
             f_r = (cc.I_x - cc.I_y) / cc.I_z * p * q
             sigma_r = first_order_surface(e, de, cc.k_r2, cc.alpha_2, cc.eps0)
-            acc = first_order_acceleration(sigma_r, e, de, ref[4], f_r, cc.c_r1, cc.c_r2,
-                                           cc.c_r3, cc.k_r2, cc.alpha_2, cc.eps_r, cc.eps0)
-            diag[D_UREQ] = acc
-            rudder = acc / b
+            u_req = first_order_acceleration(sigma_r, e, de, psi_d_ddot, f_r, cc.c_r1, cc.c_r2,
+                                             cc.c_r3, cc.k_r2, cc.alpha_2, cc.eps_r, cc.eps0)
+            rudder = u_req / b
         else:
             sigma_r = second_order_surface(e, de, dde, cc.k_r1, cc.k_r2, cc.alpha_1, cc.alpha_2,
                                            cc.eps0)
-            u_req = second_order_equivalent(sigma_r, e, de, dde, ref[5],
+            u_req = second_order_equivalent(sigma_r, e, de, dde, psi_d_dddot,
                                             lag_drift(delta, b, cc.t_d), cc.c_r1, cc.c_r2,
                                             cc.k_r1, cc.k_r2, cc.alpha_1, cc.alpha_2, cc.eps0)
             u_rrob = robust_term(sigma_r, cc.c_r3, cc.eps_r)
             u_rpt = cc.heading_pt * heading_predefined_term(sigma_r, cc.p_r, cc.T_cr, cc.gamma_r)
-            u_rpr = 0.0
             if cc.heading_pr > 0.5:
-                u_rpr, rho, diag[D_LAMBDA] = prescribed_term(sigma_r, e, t, cc.c_r4, cc.rho_0,
-                                                             cc.rho_ss, cc.a_r, cc.kappa_r,
-                                                             cc.zeta_max)
-            diag[D_UREQ], diag[D_URROB], diag[D_URPT], diag[D_URPR] = u_req, u_rrob, u_rpt, u_rpr
+                u_rpr, rho, lam = prescribed_term(sigma_r, e, t, cc.c_r4, cc.rho_0, cc.rho_ss,
+                                                  cc.a_r, cc.kappa_r, cc.zeta_max)
             rudder = cc.t_d / b * (u_req + u_rrob + u_rpt + u_rpr)
         rudder = min(max(rudder, -cc.delta_max), cc.delta_max)  # E-F7c
 
     cmd[0] = thrust
     cmd[1] = rudder
-    new_state[S_INTEGRAL] = state[S_INTEGRAL] + dt * surge_integrand(e_u, cc.k_u1, cc.k_u2)
+    new_state[S_INTEGRAL] = integral + dt * surge_integrand(e_u, cc.k_u1, cc.k_u2)
     new_state[S_PSI_DOT] = psi_dot
     new_state[S_THRUST] = min(max(thrust, cc.thrust_min), cc.thrust_max)
     new_state[S_TIME] = t
     new_state[S_STARTED] = 1.0
 
-    diag[D_SIGMA_U], diag[D_SIGMA_R], diag[D_RHO] = sigma_u, sigma_r, rho
+    diag[D_SIGMA_U], diag[D_SIGMA_R], diag[D_RHO], diag[D_LAMBDA] = sigma_u, sigma_r, rho, lam
     diag[D_EU], diag[D_E], diag[D_DE], diag[D_DDE] = e_u, e, de, dde
+    diag[D_UUEQ], diag[D_UUROB], diag[D_UUPT] = u_eq, u_rob, u_pt
+    diag[D_UREQ], diag[D_URROB], diag[D_URPT], diag[D_URPR] = u_req, u_rrob, u_rpt, u_rpr
     diag[D_PU] = P_u

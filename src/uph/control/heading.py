@@ -7,8 +7,6 @@ convention; the printed (51) has three sign errors (E-F6) and (62) the wrong sig
 
 from __future__ import annotations
 
-from numba import njit
-
 from uph.control.terms import (
     boundary_layer,
     funnel,
@@ -19,16 +17,17 @@ from uph.control.terms import (
     sig_reg,
     sig_reg_prime,
 )
+from uph.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def second_order_surface(e: float, de: float, dde: float, k_r1: float, k_r2: float,
                          alpha_1: float, alpha_2: float, eps0: float) -> float:
     """sigma_r = e'' + k_r2 sig^alpha_2(e') + k_r1 sig^alpha_1(e), eq (47), C1-regularised."""
     return dde + k_r2 * sig_reg(de, alpha_2, eps0) + k_r1 * sig_reg(e, alpha_1, eps0)
 
 
-@njit(cache=True)
+@kernel
 def second_order_equivalent(sigma: float, e: float, de: float, dde: float,
                             psi_d_dddot: float, F_r: float, c_r1: float, c_r2: float,
                             k_r1: float, k_r2: float, alpha_1: float, alpha_2: float,
@@ -43,7 +42,7 @@ def second_order_equivalent(sigma: float, e: float, de: float, dde: float,
             + k_r1 * sig_reg_prime(e, alpha_1, eps0) * de - F_r)
 
 
-@njit(cache=True)
+@kernel
 def lag_drift(delta: float, b: float, t_d: float) -> float:
     """F_r of eq (45) at the CG origin with the q and jerk terms dropped: -(b / t_d) delta.
 
@@ -52,7 +51,7 @@ def lag_drift(delta: float, b: float, t_d: float) -> float:
     return -(b / t_d) * delta
 
 
-@njit(cache=True)
+@kernel
 def prescribed_term(sigma: float, e: float, t: float, c_r4: float, rho_0: float,
                     rho_ss: float, a_r: float, kappa_r: float, zeta_max: float
                     ) -> tuple[float, float, float]:
@@ -69,25 +68,25 @@ def prescribed_term(sigma: float, e: float, t: float, c_r4: float, rho_0: float,
     return c_r4 * abs(lam) * (sigma + sig(sigma, 0.5)), rho, lam
 
 
-@njit(cache=True)
+@kernel
 def robust_term(sigma: float, c_r3: float, eps_r: float) -> float:
     """u_rrob = c_r3 sigma / (|sigma| + eps_r), eq (52)."""
     return c_r3 * boundary_layer(sigma, eps_r)
 
 
-@njit(cache=True)
+@kernel
 def heading_predefined_term(sigma: float, p_r: float, T_cr: float, gamma_r: float) -> float:
     """u_rpt of eq (53)."""
     return predefined_time_term(sigma, p_r, T_cr, gamma_r)
 
 
-@njit(cache=True)
+@kernel
 def first_order_surface(e: float, de: float, k_r2: float, alpha_2: float, eps0: float) -> float:
     """sigma_1 = e' + k_r2 sig^alpha_2(e): the TSMC_1st surface (E-F10, not in the paper)."""
     return de + k_r2 * sig_reg(e, alpha_2, eps0)
 
 
-@njit(cache=True)
+@kernel
 def first_order_acceleration(sigma1: float, e: float, de: float, psi_d_ddot: float, f_r: float,
                              c_r1: float, c_r2: float, c_r3: float, k_r2: float,
                              alpha_2: float, eps_r: float, eps0: float) -> float:

@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-from numba import njit
-
 from uph.control.terms import boundary_layer, predefined_time_term, sig
+from uph.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def surge_integrand(e_u: float, k_u1: float, k_u2: float) -> float:
     """k_u1 e_u + k_u2 sig^1/2(e_u), the integrand of the surface (27)."""
     return k_u1 * e_u + k_u2 * sig(e_u, 0.5)
 
 
-@njit(cache=True)
+@kernel
 def surge_coupling(v: float, w: float, p: float, q: float, r: float, x_g: float, y_g: float,
                    z_g: float) -> float:
     """f_u of eq (26) without the r_dot and q_dot terms (left to d_u, E-E2) [m/s^2].
@@ -23,7 +22,7 @@ def surge_coupling(v: float, w: float, p: float, q: float, r: float, x_g: float,
     return -(-v * r + w * q - x_g * (q * q + r * r) + y_g * p * q + z_g * p * r)
 
 
-@njit(cache=True)
+@kernel
 def surge_law(sigma_u: float, e_u: float, ud_dot: float, f_u: float, c_u1: float, c_u2: float,
               c_u3: float, k_u1: float, k_u2: float, eps_u: float, use_pt: float, p_u: float,
               T_cu: float, gamma_u: float) -> tuple[float, float, float]:

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from uph.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def sig(x: float, a: float) -> float:
     """sig^a(x) = |x|^a sign(x) (defined in the notes, E-E5; the paper never defines it)."""
     if x > 0.0:
@@ -18,7 +18,7 @@ def sig(x: float, a: float) -> float:
     return 0.0
 
 
-@njit(cache=True)
+@kernel
 def sig_reg(x: float, a: float, eps0: float) -> float:
     """C1-regularised sig^a (E-F7a).
 
@@ -34,7 +34,7 @@ def sig_reg(x: float, a: float, eps0: float) -> float:
     return l1 * x + l2 * x * ax
 
 
-@njit(cache=True)
+@kernel
 def sig_reg_prime(x: float, a: float, eps0: float) -> float:
     """Exact derivative of :func:`sig_reg`: a |x|^(a-1) outside, l1 + 2 l2 |x| inside.
 
@@ -49,13 +49,13 @@ def sig_reg_prime(x: float, a: float, eps0: float) -> float:
     return l1 + 2.0 * l2 * ax
 
 
-@njit(cache=True)
+@kernel
 def boundary_layer(s: float, eps: float) -> float:
     """s / (|s| + eps), the smoothed switch of eqs (31), (52)."""
     return s / (abs(s) + eps)
 
 
-@njit(cache=True)
+@kernel
 def predefined_time_function(x: float, p: float, T_c: float) -> float:
     """phi_p(x; T_c) = exp(|x|^p) |x|^(1-p) sign(x) / (p T_c), eq (18) corrected (E-D2).
 
@@ -68,7 +68,7 @@ def predefined_time_function(x: float, p: float, T_c: float) -> float:
     return math.exp(min(ax**p, 700.0)) * sig(x, 1.0 - p) / (p * T_c)
 
 
-@njit(cache=True)
+@kernel
 def predefined_time_term(s: float, p: float, T_c: float, gamma: float) -> float:
     """exp(V^p) sig^gamma(s) / ((sqrt 2)^(gamma+1) p T_c), V = s^2/2, eqs (32) and (53).
 
@@ -79,20 +79,20 @@ def predefined_time_term(s: float, p: float, T_c: float, gamma: float) -> float:
     return math.exp(min(v**p, 700.0)) * sig(s, gamma) / (math.sqrt(2.0) ** (gamma + 1.0) * p * T_c)
 
 
-@njit(cache=True)
+@kernel
 def funnel(t: float, rho_0: float, rho_ss: float, a_r: float) -> float:
     """rho(t) = (rho_0 - rho_ss) exp(-a_r t) + rho_ss, the performance funnel, eq (20)."""
     return (rho_0 - rho_ss) * math.exp(-a_r * t) + rho_ss
 
 
-@njit(cache=True)
+@kernel
 def normalised_error(e: float, rho: float, zeta_max: float) -> float:
     """zeta = e / rho, eq (22), clipped to +-zeta_max so it stays strictly inside (E-D3)."""
     z = e / rho
     return min(max(z, -zeta_max), zeta_max)
 
 
-@njit(cache=True)
+@kernel
 def funnel_transform(zeta: float, kappa: float) -> float:
     """Lambda = tan(kappa zeta), eq (23), 0 < kappa < pi/2 (kappa = 50 deg, E-D4). Signed."""
     return math.tan(kappa * zeta)

@@ -7,8 +7,8 @@ stops. Values are in the parameter sets with their reasons (notes 2.K).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from uph.jit import kernel
 from uph.params.sets import AddedMass, Damping, Restoring
 
 
@@ -27,7 +27,7 @@ def restoring_vector(k: Restoring) -> np.ndarray:
     return np.array([0.0, 0.0, k.K_33, k.K_44, k.K_55, 0.0])
 
 
-@njit(cache=True)
+@kernel
 def restoring_force(eta: np.ndarray, G: np.ndarray, out: np.ndarray) -> None:
     """Write g(eta) = G eta (heave, roll, pitch about the running equilibrium) into out[:6].
 
@@ -37,7 +37,7 @@ def restoring_force(eta: np.ndarray, G: np.ndarray, out: np.ndarray) -> None:
         out[i] = G[i] * eta[i]
 
 
-@njit(cache=True)
+@kernel
 def damping_force(nu: np.ndarray, D: np.ndarray, out: np.ndarray) -> None:
     """Write D nu (linear, diagonal) into out[:6]."""
     for i in range(6):

@@ -8,10 +8,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from uph.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def rotation_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
     """J1(eta_2): body-to-NED rotation matrix, eq (1).
 
@@ -36,7 +37,7 @@ def rotation_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
     )
 
 
-@njit(cache=True)
+@kernel
 def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
     """J2(eta_2): body rates to Euler-angle rates, eq (1). Singular at theta = +-90 deg.
 
@@ -74,7 +75,7 @@ def kinematics(eta: np.ndarray) -> np.ndarray:
     return J
 
 
-@njit(cache=True)
+@kernel
 def eta_dot(eta: np.ndarray, nu: np.ndarray, out: np.ndarray) -> None:
     """Write eta_dot = J(eta) nu, eq (1), into ``out[:6]`` without allocating.
 
@@ -97,7 +98,7 @@ def eta_dot(eta: np.ndarray, nu: np.ndarray, out: np.ndarray) -> None:
     out[5] = (sf * q + cf * r) / ct
 
 
-@njit(cache=True)
+@kernel
 def heading_rate(phi: float, theta: float, q: float, r: float) -> float:
     """psi_dot = (q sin phi + r cos phi) / cos theta, the third row of J2 (eq 1, E-A7)."""
     return (q * math.sin(phi) + r * math.cos(phi)) / math.cos(theta)

@@ -8,12 +8,11 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from uph.jit import kernel
 from uph.params.sets import Hull, Planing
 
 
-@njit(cache=True)
+@kernel
 def mean_velocity_ratio(lambda_w: float, tau: float, beta: float) -> float:
     """V_m / u of eq (66), Savitsky's mean bottom velocity ratio.
 
@@ -36,31 +35,31 @@ def mean_velocity_ratio(lambda_w: float, tau: float, beta: float) -> float:
     return math.sqrt(1.0 - cl_beta / (lambda_w * math.cos(tau)))
 
 
-@njit(cache=True)
+@kernel
 def friction_drag(v_m: float, rho: float, A_w: float, C_f: float) -> float:
     """D_f = 1/2 rho V_m |V_m| A_w C_f [N], eq (65), signed so it opposes reversing."""
     return 0.5 * rho * v_m * abs(v_m) * A_w * C_f
 
 
-@njit(cache=True)
+@kernel
 def normal_force_simple(weight: float, tau: float) -> float:
     """N = Delta / cos(tau) [N], eq (5)."""
     return weight / math.cos(tau)
 
 
-@njit(cache=True)
+@kernel
 def normal_force(weight: float, tau: float, epsilon: float) -> float:
     """N = Delta [1 - sin(tau) sin(tau + eps)] / cos(tau) [N], eq (10)."""
     return weight * (1.0 - math.sin(tau) * math.sin(tau + epsilon)) / math.cos(tau)
 
 
-@njit(cache=True)
+@kernel
 def thrust_required(weight: float, tau: float, d_f: float) -> float:
     """T = Delta sin(tau) + D_f [N], eq (11) with cos(eps) = 1."""
     return weight * math.sin(tau) + d_f
 
 
-@njit(cache=True)
+@kernel
 def trim_moment(weight: float, tau: float, epsilon: float, c: float, f: float) -> float:
     """Delta [c / cos(tau) (1 - sin(tau) sin(tau + eps)) - f sin(tau)] [N m]: the weight part
     of eq (12), constant for a fixed trim (20.03 N m for the paper's hull)."""
@@ -68,7 +67,7 @@ def trim_moment(weight: float, tau: float, epsilon: float, c: float, f: float) -
                      - f * math.sin(tau))
 
 
-@njit(cache=True)
+@kernel
 def total_moment(trim: float, a: float, f: float, d_f: float) -> float:
     """M_tot = trim moment + D_f (a - f), Savitsky's bow-down-positive moment [N m], eq (12).
 
@@ -78,7 +77,7 @@ def total_moment(trim: float, a: float, f: float, d_f: float) -> float:
     return trim + d_f * (a - f)
 
 
-@njit(cache=True)
+@kernel
 def pitching_moment_at(u: float, trim: float, vm_ratio: float, rho: float, A_w: float,
                        C_f: float, a: float, f: float) -> float:
     """D_q = -M_tot [N m] at surge speed u, eqs (13), (65), (66); Fossen sign, bow up > 0.
@@ -89,7 +88,7 @@ def pitching_moment_at(u: float, trim: float, vm_ratio: float, rho: float, A_w: 
     return -total_moment(trim, a, f, friction_drag(vm_ratio * u, rho, A_w, C_f))
 
 
-@njit(cache=True)
+@kernel
 def surge_resistance(u: float, R_1: float, R_0: float, u_blend: float) -> float:
     """R(u) [N], eq (64) read as a resistance magnitude in m/s (E-B3).
 

@@ -17,8 +17,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from uph.jit import kernel
 from uph.model.hydrostatics import (
     added_mass_matrix,
     damping_force,
@@ -48,14 +48,19 @@ NU_NAMES = ("u", "v", "w", "p", "q", "r")
 
 
 class PlantConstants(NamedTuple):
-    """Everything the compiled plant needs, flattened from :class:`uph.params.Params` (SI)."""
+    """Everything the compiled plant needs, flattened from :class:`uph.params.Params` (SI).
+
+    Vectors and matrices are tuples of floats (``M_inv[i][j]``), not arrays: numba passes
+    tuples by value, so the kernels reading them do no reference counting, which costs more
+    than the arithmetic at a microsecond per step.
+    """
 
     m: float
-    r_g: np.ndarray
-    I_O: np.ndarray
-    M_inv: np.ndarray
-    D: np.ndarray
-    G: np.ndarray
+    r_g: tuple[float, ...]
+    I_O: tuple[tuple[float, ...], ...]
+    M_inv: tuple[tuple[float, ...], ...]
+    D: tuple[float, ...]
+    G: tuple[float, ...]
     trim: float
     vm_ratio: float
     rho: float
@@ -83,6 +88,11 @@ def total_mass_matrix(p: Params) -> np.ndarray:
     return mass_matrix(p.hull) + added_mass_matrix(p.added_mass)
 
 
+def _tuples(a: np.ndarray) -> tuple:
+    """A vector as a tuple of floats, a matrix as a tuple of row tuples."""
+    return tuple(_tuples(r) for r in a) if a.ndim > 1 else tuple(float(v) for v in a)
+
+
 def plant_constants(p: Params) -> PlantConstants:
     """Flatten a parameter set into the compiled plant's constants (M^-1 precomputed)."""
     h, pl = p.hull, p.planing
@@ -90,11 +100,11 @@ def plant_constants(p: Params) -> PlantConstants:
     vm = mean_velocity_ratio(pl.lambda_w, pl.tau, pl.beta)
     return PlantConstants(
         m=h.m,
-        r_g=np.array([h.x_g, h.y_g, h.z_g]),
-        I_O=np.ascontiguousarray(inertia_about_origin(h)),
-        M_inv=np.ascontiguousarray(np.linalg.inv(total_mass_matrix(p))),
-        D=damping_vector(p.damping),
-        G=restoring_vector(p.restoring),
+        r_g=(h.x_g, h.y_g, h.z_g),
+        I_O=_tuples(inertia_about_origin(h)),
+        M_inv=_tuples(np.linalg.inv(total_mass_matrix(p))),
+        D=_tuples(damping_vector(p.damping)),
+        G=_tuples(restoring_vector(p.restoring)),
         trim=trim,
         vm_ratio=vm,
         rho=pl.rho,
@@ -118,13 +128,13 @@ def plant_constants(p: Params) -> PlantConstants:
     )
 
 
-@njit(cache=True)
+@kernel
 def pitching_moment_signal(u: float, pc: PlantConstants) -> float:
     """D_q(u) [N m], eq (13), with the set's C_f (the Fig. 11a signal)."""
     return pitching_moment_at(u, pc.trim, pc.vm_ratio, pc.rho, pc.A_w, pc.C_f, pc.a, pc.f)
 
 
-@njit(cache=True)
+@kernel
 def generalized_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantConstants,
                       out: np.ndarray) -> None:
     """Write tau, the control, resistance and pitching-moment forces, into out[:6].
@@ -152,7 +162,7 @@ def generalized_force(x: np.ndarray, thrust: float, disturbance: float, pc: Plan
     )
 
 
-@njit(cache=True)
+@kernel(inline="always")  # into rk4_step: its four stage views then need no reference counts
 def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance: float,
                     pc: PlantConstants, work: np.ndarray, out: np.ndarray) -> None:
     """Write x_dot into ``out`` (13,), using ``work`` (>= 18,) as scratch; no allocation.
@@ -176,7 +186,7 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
     for i in range(6):
         acc = 0.0
         for j in range(6):
-            acc += pc.M_inv[i, j] * tau[j]
+            acc += pc.M_inv[i][j] * tau[j]
         out[6 + i] = acc
     eta_dot(eta, nu, out)
     out[DELTA] = rudder_rate(x[DELTA], rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)

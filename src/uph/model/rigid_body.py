@@ -7,12 +7,12 @@ parallel-axis theorem gives those about O (E-A3 of the paper notes).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from uph.jit import kernel
 from uph.params.sets import Hull
 
 
-@njit(cache=True)
+@kernel
 def skew(a: np.ndarray) -> np.ndarray:
     """S(a), the cross-product matrix: S(a) b = a x b."""
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
@@ -31,7 +31,7 @@ def inertia_about_origin(hull: Hull) -> np.ndarray:
     return I_cg - hull.m * S @ S  # type: ignore[no-any-return]
 
 
-@njit(cache=True)
+@kernel
 def rigid_body_mass(m: float, r_g: np.ndarray, I_O: np.ndarray) -> np.ndarray:
     """M_RB = [[m I, -m S(r_g)], [m S(r_g), I_O]], eq (3).
 
@@ -55,9 +55,12 @@ def rigid_body_mass(m: float, r_g: np.ndarray, I_O: np.ndarray) -> np.ndarray:
     return M
 
 
-@njit(cache=True)
+@kernel
 def _momenta(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarray) -> tuple:
-    """a = M11 nu1 + M12 nu2 (linear momentum), b = M21 nu1 + M22 nu2 (angular momentum)."""
+    """a = M11 nu1 + M12 nu2 (linear momentum), b = M21 nu1 + M22 nu2 (angular momentum).
+
+    ``r_g`` (3,) and ``I_O`` (3, 3) may be arrays or tuples (``I_O[i][j]`` reads both).
+    """
     u, v, w, p, q, r = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
     xg, yg, zg = r_g[0], r_g[1], r_g[2]
     # a = m (nu1 + nu2 x r_g)
@@ -65,13 +68,13 @@ def _momenta(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarray) -> tupl
     a1 = m * (v + r * xg - p * zg)
     a2 = m * (w + p * yg - q * xg)
     # b = m r_g x nu1 + I_O nu2
-    b0 = m * (yg * w - zg * v) + I_O[0, 0] * p + I_O[0, 1] * q + I_O[0, 2] * r
-    b1 = m * (zg * u - xg * w) + I_O[1, 0] * p + I_O[1, 1] * q + I_O[1, 2] * r
-    b2 = m * (xg * v - yg * u) + I_O[2, 0] * p + I_O[2, 1] * q + I_O[2, 2] * r
+    b0 = m * (yg * w - zg * v) + I_O[0][0] * p + I_O[0][1] * q + I_O[0][2] * r
+    b1 = m * (zg * u - xg * w) + I_O[1][0] * p + I_O[1][1] * q + I_O[1][2] * r
+    b2 = m * (xg * v - yg * u) + I_O[2][0] * p + I_O[2][1] * q + I_O[2][2] * r
     return a0, a1, a2, b0, b1, b2
 
 
-@njit(cache=True)
+@kernel
 def rigid_body_coriolis(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarray) -> np.ndarray:
     """C_RB(nu) in the skew-symmetric form, eq (4) corrected (E-A2).
 
@@ -90,7 +93,7 @@ def rigid_body_coriolis(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarr
     return C
 
 
-@njit(cache=True)
+@kernel
 def coriolis_force(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarray, out: np.ndarray
                    ) -> None:
     """Write C_RB(nu) nu = [nu2 x a, nu1 x a + nu2 x b] into ``out[:6]`` (no allocation)."""

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from uph.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def rudder_rate(delta: float, command: float, t_d: float, rate_max: float,
                 delta_max: float) -> float:
     """delta_dot = clip((clip(u_r, +-delta_max) - delta) / t_d, +-rate_max) [rad/s].
@@ -20,7 +20,7 @@ def rudder_rate(delta: float, command: float, t_d: float, rate_max: float,
     return min(max(rate, -rate_max), rate_max)
 
 
-@njit(cache=True)
+@kernel
 def rudder_yaw_moment(delta: float, thrust: float, x_delta: float) -> float:
     """N = x_delta P_u sin(delta) [N m]: thrust vectored at the transom, eq (39), E-F1."""
     return x_delta * thrust * math.sin(delta)

@@ -6,7 +6,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from uph.jit import kernel
 
 
 class ReferenceConstants(NamedTuple):
@@ -24,7 +25,7 @@ class ReferenceConstants(NamedTuple):
     psi_omega: float
 
 
-@njit(cache=True)
+@kernel
 def _step_value(t: float, times: np.ndarray, values: np.ndarray) -> float:
     v = 0.0
     for i in range(times.shape[0]):
@@ -33,7 +34,7 @@ def _step_value(t: float, times: np.ndarray, values: np.ndarray) -> float:
     return v
 
 
-@njit(cache=True)
+@kernel
 def reference_at(t: float, rc: ReferenceConstants, out: np.ndarray) -> None:
     """Write [u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''] at time t into ``out`` (6,).
 

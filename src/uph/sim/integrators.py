@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from uph.jit import kernel
 from uph.model.plant import PlantConstants, derivative_into
 
 
-@njit(cache=True)
+@kernel
 def rk4_step(x: np.ndarray, dt: float, thrust: float, rudder_cmd: float, disturbance: float,
              pc: PlantConstants, scratch: np.ndarray) -> None:
     """Advance the plant state ``x`` (13,) by one RK4 step of ``dt`` in place.
@@ -38,7 +38,7 @@ def new_scratch() -> np.ndarray:
     return np.zeros((6, 18))
 
 
-@njit(cache=True)
+@kernel
 def _integrate(x: np.ndarray, dt: float, n_steps: int, thrust: float, rudder_cmd: float,
                disturbance: float, pc: PlantConstants, out: np.ndarray, every: int) -> None:
     scratch = np.zeros((6, 18))

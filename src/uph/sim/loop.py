@@ -9,10 +9,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from uph.control import autopilot
 from uph.control.autopilot import ControllerConstants
+from uph.jit import kernel
 from uph.model.plant import DELTA, N_STATE, PlantConstants, pitching_moment_signal
 from uph.model.rudder import rudder_rate
 from uph.scenarios.references import ReferenceConstants, reference_at
@@ -38,7 +38,7 @@ class LogBuffers:
         self.aux = np.zeros((n, N_AUX))
 
 
-@njit(cache=True)
+@kernel
 def _log(i: int, t: float, x: np.ndarray, thrust: float, cmd: np.ndarray, ref: np.ndarray,
          diag: np.ndarray, disturbance: float, pc: PlantConstants, log_x: np.ndarray,
          log_cmd: np.ndarray, log_ref: np.ndarray, log_diag: np.ndarray,
@@ -57,7 +57,7 @@ def _log(i: int, t: float, x: np.ndarray, thrust: float, cmd: np.ndarray, ref: n
     log_aux[i, 3] = t
 
 
-@njit(cache=True, nogil=True)
+@kernel(nogil=True)
 def run_loop(x: np.ndarray, pc: PlantConstants, cc: ControllerConstants,
              rc: ReferenceConstants, disturbance: float, dt: float, n_steps: int,
              ctrl_every: int, log_every: int, log_x: np.ndarray, log_cmd: np.ndarray,
@@ -93,7 +93,8 @@ def run_loop(x: np.ndarray, pc: PlantConstants, cc: ControllerConstants,
                 meas[1 + j] = x[j]
             reference_at(t, rc, ref)
             autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
-            state, new_state = new_state, state
+            for j in range(autopilot.N_STATE):  # a copy, not a swap of the two arrays:
+                state[j] = new_state[j]  # reassigning array variables costs reference counts
             thrust = min(max(cmd[0], pc.thrust_min), pc.thrust_max)
         if k % log_every == 0 or k == n_steps:
             _log(n_logged, t, x, thrust, cmd, ref, diag, disturbance, pc, log_x, log_cmd,

@@ -122,9 +122,30 @@ class _Run:
     acc_steps: np.ndarray
 
 
-def _run(scenario: str | Scenario, controller: str | None, model: str | Params, dt: float,
-         overrides: dict[str, float | str] | None, duration: float | None,
-         log_rate_hz: float | None) -> _Run:
+@dataclass
+class _Setup:
+    """A run ready for :func:`uph.sim.loop.run_loop`: ``run_loop(*setup.loop_args)``."""
+
+    scenario: Scenario
+    controller: str
+    model: str
+    params: Params
+    dt: float
+    n_steps: int
+    ctrl_every: int
+    log_every: int
+    n_surge_steps: int
+    x: np.ndarray
+    logs: LogBuffers
+    acc: np.ndarray
+    acc_steps: np.ndarray
+    loop_args: tuple[Any, ...]
+
+
+def _setup(scenario: str | Scenario, controller: str | None, model: str | Params, dt: float,
+           overrides: dict[str, float | str] | None, duration: float | None,
+           log_rate_hz: float | None) -> _Setup:
+    """Validate the inputs, flatten the constants and allocate every array the loop uses."""
     sc = get_scenario(scenario) if isinstance(scenario, str) else scenario
     ctrl_id = controller or sc.default_controller
     get_spec(ctrl_id)
@@ -148,27 +169,37 @@ def _run(scenario: str | Scenario, controller: str | None, model: str | Params, 
     band_h = SETTLING_FRACTION * heading_size if heading_size > 0 else math.inf
     x = np.zeros(N_STATE)
     x[6] = sc.u0
-    status, k, n = run_loop(x, pc, cc, rc, float(sc.disturbance), dt, n_steps, ctrl_every,
-                            log_every, logs.x, logs.cmd, logs.ref, logs.diag, logs.aux,
-                            acc, acc_steps, step_t, step_band, band_h)
+    loop_args = (x, pc, cc, rc, float(sc.disturbance), dt, n_steps, ctrl_every, log_every,
+                 logs.x, logs.cmd, logs.ref, logs.diag, logs.aux, acc, acc_steps, step_t,
+                 step_band, band_h)
+    return _Setup(sc, ctrl_id, model_id, p, dt, n_steps, ctrl_every, log_every,
+                  len(step_times), x, logs, acc, acc_steps, loop_args)
+
+
+def _run(scenario: str | Scenario, controller: str | None, model: str | Params, dt: float,
+         overrides: dict[str, float | str] | None, duration: float | None,
+         log_rate_hz: float | None) -> _Run:
+    s = _setup(scenario, controller, model, dt, overrides, duration, log_rate_hz)
+    sc, p, n_steps = s.scenario, s.params, s.n_steps
+    status, k, n = run_loop(*s.loop_args)
     if status != STATUS_OK:
         what = "non-finite state" if status == STATUS_NONFINITE else (
             f"roll or pitch beyond {math.degrees(p.limits.tilt_max):g} deg")
-        state = dict(zip((*ETA_NAMES, *NU_NAMES, "delta"), map(float, x), strict=True))
+        state = dict(zip((*ETA_NAMES, *NU_NAMES, "delta"), map(float, s.x), strict=True))
         raise SimulationDiverged(
-            f"{sc.id}/{ctrl_id}/{model_id}: {what} at t = {k * dt:.3f} s", time=k * dt,
+            f"{sc.id}/{s.controller}/{s.model}: {what} at t = {k * dt:.3f} s", time=k * dt,
             state=state)
     attrs = {
         **sc.attrs(),
-        "controller": ctrl_id,
-        "model": model_id,
+        "controller": s.controller,
+        "model": s.model,
         "dt_s": float(dt),
         "duration_s": float(n_steps * dt),
-        "control_rate_hz": 1.0 / (ctrl_every * dt),
-        "log_rate_hz": 1.0 / (log_every * dt),
+        "control_rate_hz": 1.0 / (s.ctrl_every * dt),
+        "log_rate_hz": 1.0 / (s.log_every * dt),
         "params": json.dumps(p.to_dict(), sort_keys=True),
     }
-    return _Run(logs, n, attrs, acc, acc_steps[: len(step_times)])
+    return _Run(s.logs, n, attrs, s.acc, s.acc_steps[: s.n_surge_steps])
 
 
 _UNITS = {

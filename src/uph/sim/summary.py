@@ -8,9 +8,9 @@ rectangle rule at the integration step (the Dataset path uses the trapezoid at t
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from uph.control import autopilot
+from uph.jit import kernel
 from uph.model.plant import DELTA, PlantConstants
 from uph.model.rudder import rudder_rate
 
@@ -34,7 +34,7 @@ def new_accumulators(n_surge_steps: int) -> tuple[np.ndarray, np.ndarray]:
     return acc, steps
 
 
-@njit(cache=True)
+@kernel
 def accumulate(acc: np.ndarray, steps: np.ndarray, step_t: np.ndarray, step_band: np.ndarray,
                band_h: float, t: float, dt: float, x: np.ndarray, diag: np.ndarray,
                cmd: np.ndarray, thrust: float, pc: PlantConstants) -> None:
@@ -59,12 +59,16 @@ def accumulate(acc: np.ndarray, steps: np.ndarray, step_t: np.ndarray, step_band
     acc[A_MAX_RATE] = max(acc[A_MAX_RATE], abs(rate))
     acc[A_MAX_THRUST] = max(acc[A_MAX_THRUST], abs(thrust))
     acc[A_FINAL_H] = e
+    # The surge step in force at t: the last one at or before it (j = -1 before the first).
+    # Its time and band are read inside the loop, so no array is read in a branch below
+    # (that keeps numba's reference-count pruning effective; see uph.jit).
     j = -1
+    t_step = band = 0.0
     for i in range(step_t.shape[0]):
         if t >= step_t[i] - 1e-9:
-            j = i
+            j, t_step, band = i, step_t[i], step_band[i]
     if j >= 0:
-        out_u = e_u > step_band[j]
+        out_u = e_u > band
         if out_u:
-            steps[j, 0] = t - step_t[j]
+            steps[j, 0] = t - t_step
         steps[j, 1] = 1.0 if out_u else 0.0

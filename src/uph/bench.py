@@ -1,0 +1,496 @@
+"""``uph bench``: how fast the compiled closed loop runs, and that it stays so (issue 5).
+
+The benchmark run is ``paper-porpoising`` on model ``paper`` at dt = 1 ms, logged at 100 Hz.
+Each measurement is the median of several repetitions after a warm-up:
+
+- closed loop: RK4 steps per second of one 300 s run with ``pptsmc-2nd`` and with
+  ``tsmc-2nd``, timing :func:`uph.sim.loop.run_loop` alone (controller, actuator, logging and
+  metric accumulators included; setup excluded) and the whole :func:`uph.simulate` call;
+- plain Python: the same loop under ``NUMBA_DISABLE_JIT=1`` (a subprocess, shorter horizon)
+  and the speed-up of the compiled loop over it;
+- first call: a fresh process's first ``uph.simulate`` with an empty numba cache (everything
+  compiles) and with a warm one (everything loads), and the whole process's wall time;
+- memory: peak resident memory of a process running one 300 s run, the bytes of its Dataset
+  per simulated second, and the numba allocations per step (none);
+- horizons: 30 s, 300 s and 3000 s, to show the cost per step does not grow with time;
+- parallel: many runs on a thread pool (``run_loop`` releases the GIL) with 1 worker and with
+  one per core, the aggregate steps per second and the scaling; and batches of growing size.
+
+The targets are checked here and only here (never in the unit tests); ``cli_main`` returns 1
+when one is missed in a full run. ``quick=True`` shortens every horizon for a smoke test and
+never fails on a target. The JSON keys are documented in the README ("Benchmarks").
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from functools import partial
+from typing import Any
+
+from uph.errors import UphError
+
+SCHEMA_VERSION = 1
+"""Bumped when a JSON key changes meaning or disappears (new keys do not bump it)."""
+
+SCENARIO = "paper-porpoising"
+MODEL = "paper"
+CONTROLLERS = ("pptsmc-2nd", "tsmc-2nd")
+REFERENCE_CONTROLLER = "pptsmc-2nd"
+"""The controller of the plain-Python, memory, horizon and parallel measurements."""
+DT_S = 1e-3
+LOG_RATE_HZ = 100.0
+FIRST_CALL_DURATION_S = 1.0
+MB = 1e6
+
+
+@dataclass(frozen=True)
+class Target:
+    """A promise of issue 5, checked against one measured value."""
+
+    id: str
+    description: str
+    unit: str
+    relation: str  # ">=" or "<="
+    limit: float
+
+
+TARGETS = (
+    Target("loop_steps_per_s", "closed-loop RK4 steps/s of one run (pptsmc-2nd)", "steps/s",
+           ">=", 1_000_000.0),
+    Target("speedup_vs_python", "compiled loop / plain-Python loop", "x", ">=", 100.0),
+    Target("logged_mb_per_300s", "logged data of a 300 s run at 100 Hz", "MB", "<=", 30.0),
+    Target("allocations_per_step", "numba allocations inside the step", "1/step", "<=", 0.0),
+    Target("parallel_scaling", "aggregate steps/s on all cores / on one", "x", ">=", 1.7),
+    Target("warm_start_s", "a second process: start, import, first run, exit", "s", "<=", 2.0),
+    Target("horizon_cost_spread", "slowest / fastest cost per step over the horizons", "x",
+           "<=", 1.3),
+    Target("batch_cost_spread", "slowest / fastest wall time per run over the batches", "x",
+           "<=", 1.3),
+)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """How long and how often each measurement runs."""
+
+    duration_s: float
+    horizons_s: tuple[float, ...]
+    python_duration_s: float
+    repetitions: int
+    process_repetitions: int
+    cold_repetitions: int
+    batch_runs_per_worker: tuple[int, ...]
+
+
+FULL = Plan(300.0, (30.0, 300.0, 3000.0), 2.0, 5, 3, 2, (1, 2, 4))
+QUICK = Plan(20.0, (2.0, 20.0, 200.0), 0.3, 2, 1, 1, (1, 2))
+
+
+# ------------------------------------------------------------------------------ one run
+
+
+def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ
+              ) -> tuple[int, float]:
+    """(steps, seconds) of one :func:`uph.sim.loop.run_loop` call; the setup is not timed."""
+    from uph.sim.loop import STATUS_OK, run_loop
+    from uph.sim.simulate import _setup
+
+    s = _setup(SCENARIO, controller, MODEL, DT_S, None, duration, log_rate_hz)
+    t0 = time.perf_counter()
+    status, _, _ = run_loop(*s.loop_args)
+    seconds = time.perf_counter() - t0
+    if status != STATUS_OK:
+        raise UphError(f"benchmark run {SCENARIO}/{controller} diverged (status {status})")
+    return s.n_steps, seconds
+
+
+def time_simulate(controller: str, duration: float) -> tuple[int, float]:
+    """(steps, seconds) of one whole :func:`uph.simulate` call (setup and Dataset included)."""
+    import uph
+
+    t0 = time.perf_counter()
+    uph.simulate(SCENARIO, controller=controller, model=MODEL, dt=DT_S, duration=duration,
+                 log_rate_hz=LOG_RATE_HZ)
+    return int(round(duration / DT_S)), time.perf_counter() - t0
+
+
+def _median_after_warmup(fn: Callable[[], tuple[int, float]], repetitions: int
+                         ) -> tuple[int, float]:
+    fn()
+    runs = [fn() for _ in range(repetitions)]
+    return runs[0][0], statistics.median(s for _, s in runs)
+
+
+# ------------------------------------------------------------------------- subprocesses
+
+
+def _child_env(**extra: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_DISABLE_JIT"}
+    env.update(extra)
+    return env
+
+
+def _run_child(code: str, env: dict[str, str], *args: str) -> tuple[dict[str, Any], float]:
+    """Run ``python -c code args``; (the JSON it prints last, the process's wall time)."""
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-c", code, *args], env=env, capture_output=True,
+                          text=True, timeout=1800)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        lines = proc.stderr.strip().splitlines() or ["no output"]
+        raise UphError(f"benchmark subprocess failed: {lines[-1]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1]), wall
+
+
+_FIRST_CALL_CODE = f"""
+import json, time
+t0 = time.perf_counter()
+import uph
+t1 = time.perf_counter()
+uph.simulate({SCENARIO!r}, controller={REFERENCE_CONTROLLER!r}, model={MODEL!r}, dt={DT_S!r},
+             duration={FIRST_CALL_DURATION_S!r})
+t2 = time.perf_counter()
+print(json.dumps({{"import_s": t1 - t0, "first_call_s": t2 - t1}}))
+"""
+
+_PYTHON_CODE = """
+import sys
+from uph.bench import _python_child
+_python_child(float(sys.argv[1]), int(sys.argv[2]))
+"""
+
+_MEMORY_CODE = """
+import sys
+from uph.bench import _memory_child
+_memory_child(float(sys.argv[1]))
+"""
+
+
+def _python_child(duration: float, repetitions: int) -> None:
+    """Under NUMBA_DISABLE_JIT=1: print the steps and loop times of the plain-Python loop."""
+    from numba.core import config
+
+    if not getattr(config, "DISABLE_JIT", False):
+        raise UphError("the plain-Python benchmark needs NUMBA_DISABLE_JIT=1")
+    time_loop(REFERENCE_CONTROLLER, 0.05)
+    runs = [time_loop(REFERENCE_CONTROLLER, duration) for _ in range(repetitions)]
+    print(json.dumps({"steps": runs[0][0], "loop_s": [s for _, s in runs]}))
+
+
+def _peak_rss_bytes() -> int:
+    """This process's peak resident set size so far [bytes]."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    import resource
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return int(peak if sys.platform == "darwin" else peak * 1024)
+
+
+def _memory_child(duration: float) -> None:
+    """Print peak RSS around one run, its logged bytes, and numba allocations per step."""
+    import uph
+    from uph.sim.loop import run_loop
+    from uph.sim.simulate import _setup
+
+    uph.simulate(SCENARIO, controller=REFERENCE_CONTROLLER, model=MODEL, dt=DT_S,
+                 duration=FIRST_CALL_DURATION_S)
+    baseline = _peak_rss_bytes()
+    ds = uph.simulate(SCENARIO, controller=REFERENCE_CONTROLLER, model=MODEL, dt=DT_S,
+                      duration=duration, log_rate_hz=LOG_RATE_HZ)
+    peak = _peak_rss_bytes()
+    logged = int(ds.nbytes)
+    del ds
+
+    def allocations(d: float) -> tuple[int, int]:
+        from numba.core.runtime import rtsys
+
+        s = _setup(SCENARIO, REFERENCE_CONTROLLER, MODEL, DT_S, None, d, LOG_RATE_HZ)
+        before = rtsys.get_allocation_stats().alloc
+        run_loop(*s.loop_args)
+        return s.n_steps, rtsys.get_allocation_stats().alloc - before
+
+    try:
+        (n1, a1), (n2, a2) = allocations(1.0), allocations(10.0)
+        per_step: float | None = (a2 - a1) / (n2 - n1)
+    except RuntimeError:  # numba built or run without NRT statistics
+        per_step = None
+    print(json.dumps({"baseline_rss_bytes": baseline, "peak_rss_bytes": peak,
+                      "logged_bytes": logged, "allocations_per_step": per_step}))
+
+
+# --------------------------------------------------------------------------- sections
+
+
+def _progress(msg: str) -> None:
+    if sys.stderr.isatty():
+        print(f"uph bench: {msg}", file=sys.stderr, flush=True)
+
+
+def closed_loop(plan: Plan) -> dict[str, dict[str, float]]:
+    """Steps per second of one run per controller: the loop alone and ``uph.simulate``."""
+    out = {}
+    for c in CONTROLLERS:
+        steps, loop_s = _median_after_warmup(partial(time_loop, c, plan.duration_s),
+                                             plan.repetitions)
+        _, sim_s = _median_after_warmup(partial(time_simulate, c, plan.duration_s),
+                                        plan.repetitions)
+        out[c] = {"steps": steps, "loop_s": loop_s, "steps_per_s": steps / loop_s,
+                  "simulate_s": sim_s, "simulate_steps_per_s": steps / sim_s}
+    return out
+
+
+def plain_python(plan: Plan, jit_steps_per_s: float) -> dict[str, Any]:
+    """The same loop interpreted (``NUMBA_DISABLE_JIT=1``, subprocess) and the speed-up."""
+    res, _ = _run_child(_PYTHON_CODE, _child_env(NUMBA_DISABLE_JIT="1"),
+                        repr(plan.python_duration_s), str(plan.process_repetitions))
+    loop_s = statistics.median(res["loop_s"])
+    rate = res["steps"] / loop_s
+    return {"controller": REFERENCE_CONTROLLER, "duration_s": plan.python_duration_s,
+            "steps": res["steps"], "loop_s": loop_s, "steps_per_s": rate,
+            "speedup": jit_steps_per_s / rate}
+
+
+def first_call_and_memory(plan: Plan) -> tuple[dict[str, float], dict[str, Any]]:
+    """First-call times with an empty and a warm numba cache; then the memory child."""
+    cold, cold_wall, warm, warm_wall, imports = [], [], [], [], []
+    with tempfile.TemporaryDirectory(prefix="uph-bench-cache-") as root:
+        for i in range(plan.cold_repetitions):
+            cache = os.path.join(root, f"cache{i}")
+            res, wall = _run_child(_FIRST_CALL_CODE, _child_env(NUMBA_CACHE_DIR=cache))
+            cold.append(res["first_call_s"])
+            cold_wall.append(wall)
+        env = _child_env(NUMBA_CACHE_DIR=os.path.join(root, "cache0"))
+        for _ in range(plan.process_repetitions):
+            res, wall = _run_child(_FIRST_CALL_CODE, env)
+            warm.append(res["first_call_s"])
+            warm_wall.append(wall)
+            imports.append(res["import_s"])
+        _progress("memory")
+        mem, _ = _run_child(_MEMORY_CODE, {**env, "NUMBA_NRT_STATS": "1"},
+                            repr(plan.duration_s))
+    first = {"cold_s": statistics.median(cold), "cold_process_s": statistics.median(cold_wall),
+             "warm_s": statistics.median(warm), "warm_process_s": statistics.median(warm_wall),
+             "import_s": statistics.median(imports)}
+    per_s = mem["logged_bytes"] / plan.duration_s
+    memory = {
+        "duration_s": plan.duration_s,
+        "baseline_rss_mb": mem["baseline_rss_bytes"] / MB,
+        "peak_rss_mb": mem["peak_rss_bytes"] / MB,
+        "run_rss_mb": (mem["peak_rss_bytes"] - mem["baseline_rss_bytes"]) / MB,
+        "logged_bytes": mem["logged_bytes"],
+        "logged_bytes_per_sim_s": per_s,
+        "logged_mb_per_300s": per_s * 300.0 / MB,
+        "allocations_per_step": mem["allocations_per_step"],
+    }
+    return first, memory
+
+
+def horizons(plan: Plan) -> list[dict[str, float]]:
+    """Cost of one run at each horizon: it should grow linearly with simulated time."""
+    out = []
+    for T in plan.horizons_s:
+        steps, loop_s = _median_after_warmup(partial(time_loop, REFERENCE_CONTROLLER, T),
+                                             max(1, min(plan.repetitions, 3)))
+        out.append({"duration_s": T, "steps": steps, "loop_s": loop_s,
+                    "steps_per_s": steps / loop_s, "ns_per_step": 1e9 * loop_s / steps})
+    return out
+
+
+def _batch_wall(pool: ThreadPoolExecutor, runs: int, duration: float) -> float:
+    t0 = time.perf_counter()
+    list(pool.map(lambda _: time_simulate(REFERENCE_CONTROLLER, duration), range(runs)))
+    return time.perf_counter() - t0
+
+
+def parallel(plan: Plan) -> tuple[dict[str, Any], list[dict[str, float]]]:
+    """Many whole ``uph.simulate`` runs on a thread pool: 1 worker vs one per core, batches.
+
+    Every repetition measures each case once (1 worker, all workers, each batch size), so a
+    passing slowdown of the machine falls on one sample of each case, not on all of one.
+    """
+    n = os.cpu_count() or 1
+    runs = 4 * n
+    steps = int(round(plan.duration_s / DT_S))
+    cases = [(w, runs) for w in sorted({1, n})] + [(n, k * n)
+                                                  for k in plan.batch_runs_per_worker]
+    pools = {w: ThreadPoolExecutor(w) for w in sorted({1, n})}
+    try:
+        for w, pool in pools.items():
+            _batch_wall(pool, w, plan.duration_s)
+        walls: list[list[float]] = [[] for _ in cases]
+        for _ in range(max(1, min(plan.repetitions, 3))):
+            for i, (w, m) in enumerate(cases):
+                walls[i].append(_batch_wall(pools[w], m, plan.duration_s))
+    finally:
+        for pool in pools.values():
+            pool.shutdown()
+    wall = [statistics.median(v) for v in walls]
+    rate = {w: m * steps / t for (w, m), t in zip(cases[:len(pools)], wall, strict=False)}
+    batch = [{"runs": m, "workers": w, "wall_s": t, "s_per_run": t / m,
+              "steps_per_s": m * steps / t}
+             for (w, m), t in zip(cases[len(pools):], wall[len(pools):], strict=True)]
+    par = {"method": "threads", "workers": n, "runs": runs, "duration_s": plan.duration_s,
+           "steps_per_s_1_worker": rate[1], "steps_per_s_all_workers": rate[n],
+           "scaling": rate[n] / rate[1]}
+    return par, batch
+
+
+# ------------------------------------------------------------------------------ results
+
+
+def _spread(values: list[float]) -> float:
+    return max(values) / min(values)
+
+
+def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
+    """Each target of :data:`TARGETS` with its measured value and whether it is met."""
+    measured: dict[str, float | None] = {
+        "loop_steps_per_s": r["closed_loop"][REFERENCE_CONTROLLER]["steps_per_s"],
+        "speedup_vs_python": r["plain_python"]["speedup"],
+        "logged_mb_per_300s": r["memory"]["logged_mb_per_300s"],
+        "allocations_per_step": r["memory"]["allocations_per_step"],
+        "parallel_scaling": r["parallel"]["scaling"] if r["parallel"]["workers"] > 1 else None,
+        "warm_start_s": r["first_call"]["warm_process_s"],
+        "horizon_cost_spread": _spread([h["ns_per_step"] for h in r["horizons"]]),
+        "batch_cost_spread": _spread([b["s_per_run"] for b in r["batch"]]),
+    }
+    out = []
+    for t in TARGETS:
+        value = measured[t.id]
+        met = None if value is None else (value >= t.limit if t.relation == ">=" else
+                                          value <= t.limit)
+        out.append({"id": t.id, "description": t.description, "unit": t.unit,
+                    "relation": t.relation, "limit": t.limit, "measured": value, "met": met})
+    return out
+
+
+def run(quick: bool = False) -> dict[str, Any]:
+    """Run every measurement; the dictionary ``uph bench --json`` prints."""
+    import numba
+    import numpy as np
+
+    from uph import __version__
+
+    plan = QUICK if quick else FULL
+    r: dict[str, Any] = {
+        "schema_version": SCHEMA_VERSION,
+        "uph_version": __version__,
+        "quick": quick,
+        "machine": {
+            "cpu_count": os.cpu_count() or 1,
+            "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
+            "platform": platform.platform(),
+            "python": platform.python_version(),
+            "numba": numba.__version__,
+            "numpy": np.__version__,
+        },
+        "setup": {"scenario": SCENARIO, "model": MODEL, "dt_s": DT_S,
+                  "log_rate_hz": LOG_RATE_HZ, "duration_s": plan.duration_s,
+                  "repetitions": plan.repetitions},
+    }
+    _progress("closed loop")
+    r["closed_loop"] = closed_loop(plan)
+    _progress("plain Python")
+    r["plain_python"] = plain_python(plan, r["closed_loop"][REFERENCE_CONTROLLER]["steps_per_s"])
+    _progress("first call (empty numba cache, then warm)")
+    r["first_call"], r["memory"] = first_call_and_memory(plan)
+    _progress("horizons")
+    r["horizons"] = horizons(plan)
+    _progress("parallel")
+    r["parallel"], r["batch"] = parallel(plan)
+    r["targets"] = check_targets(r)
+    r["all_targets_met"] = all(t["met"] is not False for t in r["targets"])
+    return r
+
+
+def _n(x: float) -> str:
+    return f"{x:,.0f}"
+
+
+def format_table(r: dict[str, Any]) -> str:
+    """The human-readable report of :func:`run`'s results."""
+    m, s = r["machine"], r["setup"]
+    load = m["load_average_1min"]
+    lines = [
+        f"uph bench{' --quick' if r['quick'] else ''}: uph {r['uph_version']}, numba "
+        f"{m['numba']}, Python {m['python']}, {m['cpu_count']} CPUs"
+        + (f", load {load:.2f}" if load is not None else ""),
+        f"{s['scenario']}, model {s['model']}, dt {s['dt_s'] * 1e3:g} ms, logging "
+        f"{s['log_rate_hz']:g} Hz; medians of {s['repetitions']} after a warm-up",
+        "",
+        f"closed loop, {s['duration_s']:g} s        loop [s]     steps/s   simulate() [s]"
+        "     steps/s",
+    ]
+    for c, v in r["closed_loop"].items():
+        lines.append(f"  {c:<24}{v['loop_s']:9.3f}{_n(v['steps_per_s']):>12}"
+                     f"{v['simulate_s']:17.3f}{_n(v['simulate_steps_per_s']):>12}")
+    py = r["plain_python"]
+    lines += [
+        f"  plain Python, {py['duration_s']:g} s{'':<8}{py['loop_s']:9.3f}"
+        f"{_n(py['steps_per_s']):>12}   (NUMBA_DISABLE_JIT=1; speed-up {py['speedup']:,.0f}x)",
+        "",
+        "horizons (pptsmc-2nd)        loop [s]     steps/s     ns/step",
+    ]
+    for h in r["horizons"]:
+        lines.append(f"  {h['duration_s']:>7g} s{'':<16}{h['loop_s']:9.3f}"
+                     f"{_n(h['steps_per_s']):>12}{h['ns_per_step']:12.0f}")
+    f, mem, par = r["first_call"], r["memory"], r["parallel"]
+    alloc = mem["allocations_per_step"]
+    lines += [
+        "",
+        f"first call     empty cache {f['cold_s']:.2f} s (process {f['cold_process_s']:.2f} s);"
+        f" warm cache {f['warm_s']:.2f} s (process {f['warm_process_s']:.2f} s,"
+        f" import {f['import_s']:.2f} s)",
+        f"memory         peak RSS {mem['peak_rss_mb']:.0f} MB for a {mem['duration_s']:g} s run"
+        f" (process after import {mem['baseline_rss_mb']:.0f} MB);"
+        f" logged {mem['logged_bytes_per_sim_s'] / 1e3:.1f} kB per simulated s"
+        f" = {mem['logged_mb_per_300s']:.1f} MB per 300 s;"
+        f" allocations per step {'n/a' if alloc is None else f'{alloc:g}'}",
+        f"parallel       {par['runs']} runs of {par['duration_s']:g} s on threads:"
+        f" 1 worker {_n(par['steps_per_s_1_worker'])} steps/s, {par['workers']} workers"
+        f" {_n(par['steps_per_s_all_workers'])} steps/s, scaling {par['scaling']:.2f}x",
+        "batch          " + ", ".join(f"{b['runs']} runs {b['wall_s']:.2f} s"
+                                      f" ({b['s_per_run']:.3f} s/run)" for b in r["batch"]),
+        "",
+        "targets" + (" (informative only with --quick)" if r["quick"] else ""),
+    ]
+    for t in r["targets"]:
+        mark = {True: "ok  ", False: "MISS", None: "n/a "}[t["met"]]
+        value = "-" if t["measured"] is None else f"{t['measured']:,.3g}"
+        lines.append(f"  [{mark}] {t['id']:<22} {value:>10} {t['relation']} {t['limit']:,.3g}"
+                     f" {t['unit']:<8} {t['description']}")
+    return "\n".join(lines)
+
+
+def cli_main(json_output: bool = False, quick: bool = False) -> int:
+    """``uph bench [--json] [--quick]``: print the results; 1 if a full run misses a target."""
+    r = run(quick=quick)
+    print(json.dumps(r, indent=2) if json_output else format_table(r))
+    return 0 if quick or r["all_targets_met"] else 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``benchmarks/run_benchmarks.py`` (the same as ``uph bench``)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="run_benchmarks.py", description=__doc__.split("\n")[0])
+    parser.add_argument("--json", action="store_true", help="print the results as JSON")
+    parser.add_argument("--quick", action="store_true", help="short horizons (smoke test)")
+    args = parser.parse_args(argv)
+    return cli_main(json_output=args.json, quick=args.quick)
