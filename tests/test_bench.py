@@ -30,7 +30,7 @@ HORIZON_KEYS = {"duration_s", "steps", "loop_s", "steps_per_s", "ns_per_step"}
 BATCH_KEYS = {"runs", "workers", "wall_s", "s_per_run", "steps_per_s"}
 TARGET_KEYS = {"id", "description", "unit", "relation", "limit", "measured", "met"}
 TOP_KEYS = {"schema_version", "uph_version", "quick", *SECTION_KEYS, "closed_loop", "horizons",
-            "batch", "targets", "all_targets_met"}
+            "batch", "reproduce", "targets", "all_targets_met"}
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +60,12 @@ def test_top_level_keys(results):
     assert set(results) == TOP_KEYS
     assert results["schema_version"] == bench.SCHEMA_VERSION
     assert results["quick"] is True
+
+
+def test_reproduce_timing_is_skipped_when_quick(results):
+    assert results["reproduce"] == {"cold_s": None, "warm_s": None}
+    met = {t["id"]: t["met"] for t in results["targets"]}
+    assert met["reproduce_cold_s"] is None and met["reproduce_warm_s"] is None
 
 
 def test_section_keys(results):

@@ -76,6 +76,10 @@ TARGETS = (
            "<=", 1.3),
     Target("batch_cost_spread", "slowest / fastest wall time per run over the batches", "x",
            "<=", 1.3),
+    Target("reproduce_cold_s", "`uph reproduce` from an empty numba cache (issue 4)", "s",
+           "<=", 120.0),
+    Target("reproduce_warm_s", "`uph reproduce` with a warm numba cache (issue 4)", "s",
+           "<=", 30.0),
 )
 
 
@@ -354,6 +358,26 @@ def parallel(plan: Plan) -> tuple[dict[str, Any], list[dict[str, float]]]:
 # ------------------------------------------------------------------------------ results
 
 
+def reproduce_times(quick: bool) -> dict[str, float | None]:
+    """Wall time of the main job, `uph reproduce`, in a fresh process: first with an empty
+    numba cache, then with the cache that run filled (skipped with ``quick``)."""
+    if quick:
+        return {"cold_s": None, "warm_s": None}
+    out: dict[str, float | None] = {}
+    with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as res:
+        env = _child_env(NUMBA_CACHE_DIR=cache)
+        for label in ("cold_s", "warm_s"):
+            t0 = time.perf_counter()
+            proc = subprocess.run([sys.executable, "-m", "uph", "reproduce", "--out",
+                                   os.path.join(res, label)], env=env, capture_output=True,
+                                  text=True, timeout=1800)
+            if proc.returncode != 0:
+                lines = proc.stderr.strip().splitlines() or ["no output"]
+                raise UphError(f"uph reproduce failed in the benchmark: {lines[-1]}")
+            out[label] = time.perf_counter() - t0
+    return out
+
+
 def _spread(values: list[float]) -> float:
     return max(values) / min(values)
 
@@ -369,6 +393,8 @@ def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
         "warm_start_s": r["first_call"]["warm_process_s"],
         "horizon_cost_spread": _spread([h["ns_per_step"] for h in r["horizons"]]),
         "batch_cost_spread": _spread([b["s_per_run"] for b in r["batch"]]),
+        "reproduce_cold_s": r["reproduce"]["cold_s"],
+        "reproduce_warm_s": r["reproduce"]["warm_s"],
     }
     out = []
     for t in TARGETS:
@@ -414,6 +440,9 @@ def run(quick: bool = False) -> dict[str, Any]:
     r["horizons"] = horizons(plan)
     _progress("parallel")
     r["parallel"], r["batch"] = parallel(plan)
+    if not quick:
+        _progress("uph reproduce (empty numba cache, then warm)")
+    r["reproduce"] = reproduce_times(quick)
     r["targets"] = check_targets(r)
     r["all_targets_met"] = all(t["met"] is not False for t in r["targets"])
     return r
@@ -467,6 +496,10 @@ def format_table(r: dict[str, Any]) -> str:
         f" {_n(par['steps_per_s_all_workers'])} steps/s, scaling {par['scaling']:.2f}x",
         "batch          " + ", ".join(f"{b['runs']} runs {b['wall_s']:.2f} s"
                                       f" ({b['s_per_run']:.3f} s/run)" for b in r["batch"]),
+        "uph reproduce  " + ("skipped with --quick" if r["reproduce"]["cold_s"] is None else
+                             f"empty cache {r['reproduce']['cold_s']:.1f} s, warm cache "
+                             f"{r['reproduce']['warm_s']:.1f} s (every scenario x controller x "
+                             "model, figures, report)"),
         "",
         "targets" + (" (informative only with --quick)" if r["quick"] else ""),
     ]
