@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 from pathlib import Path
 
@@ -57,6 +58,10 @@ def test_files_of_the_contract(reproduced):
                 nc = out / "runs" / f"{sc}__{c}__{model}.nc"
                 assert nc.is_file(), nc
     assert not list(out.rglob(".*.tmp")) and not list(out.rglob(".*.nc"))
+    umask = os.umask(0)
+    os.umask(umask)
+    for f in (out / "metrics.json", out / "report.html", png, nc):
+        assert f.stat().st_mode & 0o777 == 0o666 & ~umask, f  # not mkstemp's 0600
 
 
 def test_metrics_json_shape(reproduced):

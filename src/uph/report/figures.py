@@ -19,7 +19,6 @@ import contextlib
 import json
 import math
 import os
-import tempfile
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +33,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from uph.control import CONTROLLERS
+from uph.io import atomic_path
 from uph.units import DEG, KNOT
 
 __all__ = ["FIGURES", "FigureSpec", "RunKey", "Runs", "figure_filename", "figure_spec",
@@ -50,8 +50,6 @@ FloatArray = npt.NDArray[np.float64]
 DPI = 110
 """Resolution of the PNGs."""
 
-FILE_MODE = 0o644
-"""Permissions of the files written (the temporary files are created 0600)."""
 
 RUDDER_SCENARIO = "rudder-step"
 OPEN_LOOP = "open-loop"
@@ -543,16 +541,8 @@ def _style() -> Iterator[None]:
 
 
 def _save_atomic(fig: Figure, path: Path) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format="png", dpi=DPI, metadata={"Software": None})
-        os.chmod(tmp, FILE_MODE)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=DPI, metadata={"Software": None})
 
 
 def make_figures(runs: Runs, out_dir: Path, model: str) -> list[Path]:

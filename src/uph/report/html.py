@@ -15,18 +15,16 @@ the sensitivity study; the per-run metrics.
 from __future__ import annotations
 
 import base64
-import contextlib
 import html
 import math
-import os
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 from urllib.parse import quote
 
 from uph.control import CONTROLLERS, PAPER_CONTROLLERS
-from uph.report.figures import FILE_MODE, OPEN_LOOP, RUDDER_SCENARIO, Runs, figure_spec
+from uph.io import write_text
+from uph.report.figures import OPEN_LOOP, RUDDER_SCENARIO, Runs, figure_spec
 from uph.scenarios.registry import PAPER_SCENARIOS
 
 __all__ = ["PAPER_TABLE5", "build_report"]
@@ -427,15 +425,5 @@ def build_report(runs: Runs, metrics_doc: Mapping[str, Any], figures: Sequence[P
     out_path = Path(out_path)
     text = render_report(runs, metrics_doc, figures, sensitivity, assumptions, docs_href)
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out_path.name}.", suffix=".tmp", dir=out_path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(text.encode("utf-8"))
-        os.chmod(tmp, FILE_MODE)
-        os.replace(tmp, out_path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    return out_path
+    return write_text(out_path, text)
 
