@@ -245,3 +245,22 @@ def test_unknown_controller_lists_the_allowed_ids():
     assert "smc-3rd" in msg and "\n" not in msg
     for cid in PAPER_CONTROLLERS:
         assert cid in msg
+
+
+def test_prescribed_sign_reading_switches_the_term():
+    """controller.prescribed_sign = "printed" runs eq (62) as printed (E-F9), "proof" as (63)."""
+    from uph.control.heading import prescribed_term, printed_prescribed_term
+
+    p = uph.params.load("paper")
+    assert controller_constants("pptsmc-2nd", p).prescribed_printed == 0.0
+    q = p.replace({"controller.prescribed_sign": "printed"})
+    assert controller_constants("pptsmc-2nd", q).prescribed_printed == 1.0
+    g = p.controller
+    for sigma, e in ((0.3, 0.1), (-0.3, 0.1), (0.3, -0.1), (-0.3, -0.1)):
+        proof, _, lam = prescribed_term(sigma, e, 5.0, g.c_r4, g.rho_0, g.rho_ss, g.a_r,
+                                        g.kappa_r, g.zeta_max)
+        printed = printed_prescribed_term(sigma, lam, g.c_r4)
+        assert abs(printed) == pytest.approx(abs(proof))
+        assert (printed == pytest.approx(proof)) == (e < 0)  # they agree only when Lambda < 0
+    with pytest.raises(ParameterError, match="prescribed_sign"):
+        p.replace({"controller.prescribed_sign": "minus"})

@@ -25,9 +25,9 @@ from uph.analysis.metrics import metrics as run_metrics
 from uph.control.registry import PAPER_CONTROLLERS
 from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
+from uph.params import Params
 from uph.scenarios.registry import PAPER_SCENARIOS
 from uph.sim.simulate import resolve_params, simulate
-from uph.units import TO_SI
 
 ACTUATOR_RUN: RunKey = ("rudder-step", "open-loop", "")
 
@@ -57,20 +57,27 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
 )
 """One line per assumption the paper forced on us, with its anchor in docs/model.md."""
 
-SENSITIVITY: dict[str, tuple[tuple[str, Callable[[Any], float]], ...]] = {
+_READINGS: tuple[tuple[str, float | str], ...] = (
+    ("controller.prescribed_sign", "printed"), ("controller.gamma_rule", "theory"),
+)
+
+SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]], ...]] = {
     "paper": (
-        ("rudder.t_d", lambda p: 0.5), ("rudder.t_d", lambda p: 1.8),
+        ("rudder.t_d", 0.5), ("rudder.t_d", 1.8),
         ("disturbance.heading_coupling", lambda p: 0.5 * p.disturbance.heading_coupling),
         ("disturbance.heading_coupling", lambda p: 1.5 * p.disturbance.heading_coupling),
-        ("damping.D_66", lambda p: 0.1), ("damping.D_66", lambda p: 3.6),
+        ("damping.D_66", 0.1), ("damping.D_66", 3.6),
+        *_READINGS,
     ),
     "physical": (
-        ("rudder.t_d", lambda p: 0.5), ("rudder.t_d", lambda p: 1.8),
-        ("restoring.K_55", lambda p: 430.0), ("restoring.K_55", lambda p: 1100.0),
-        ("damping.D_66", lambda p: 0.1), ("damping.D_66", lambda p: 3.6),
+        ("rudder.t_d", 0.5), ("rudder.t_d", 1.8),
+        ("restoring.K_55", 430.0), ("restoring.K_55", 1100.0),
+        ("damping.D_66", 0.1), ("damping.D_66", 3.6),
+        *_READINGS,
     ),
 }
-"""The least certain completions and the ends of their plausible ranges (docs/model.md)."""
+"""The least certain completions at the ends of their plausible ranges, and the other
+readings of the paper (values in the parameter files' units; docs/model.md#sensitivity)."""
 
 
 class Progress:
@@ -146,19 +153,23 @@ def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = 
     rows: list[dict[str, Any]] = []
     for model in models:
         p = resolve_params(model)
-        for key, value_of in SENSITIVITY.get(model, ()):
-            unit = p.entries[key].unit
-            value = value_of(p) / TO_SI[unit]
+        for key, value_or_rule in SENSITIVITY.get(model, ()):
+            value = value_or_rule(p) if callable(value_or_rule) else value_or_rule
             keys = [("paper-porpoising", c, model) for c in ("ptsmc-2nd", "pptsmc-2nd")]
             res = run_all(keys, dt, None, overrides={key: value})
             itae, emax = _table5_ratios(res, model)
-            rows.append({"model": model, "parameter": key,
-                         "value": f"{value:.4g} {unit}".strip(),
-                         "nominal": f"{p.entries[key].value:.4g} {unit}".strip(),
+            rows.append({"model": model, "parameter": key, "value": _with_unit(p, key, value),
+                         "nominal": _with_unit(p, key, p.entries[key].value),
                          "itae_ratio": itae, "max_error_ratio": emax})
             if progress:
-                progress.advance(f"sensitivity {model} {key}={value:.3g}")
+                progress.advance(f"sensitivity {model} {key}={value}")
     return rows
+
+
+def _with_unit(p: Params, key: str, value: float | str) -> str:
+    unit = p.entries[key].unit
+    text = f"{value:.4g}" if isinstance(value, float) else str(value)
+    return f"{text} {unit}" if unit not in ("", "1") else text
 
 
 def _docs_href(out: Path) -> str:

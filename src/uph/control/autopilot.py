@@ -28,6 +28,7 @@ from uph.control.heading import (
     heading_predefined_term,
     lag_drift,
     prescribed_term,
+    printed_prescribed_term,
     robust_term,
     second_order_equivalent,
     second_order_surface,
@@ -65,6 +66,7 @@ class ControllerConstants(NamedTuple):
     heading_order: float
     heading_pt: float
     heading_pr: float
+    prescribed_printed: float
     c_u1: float
     c_u2: float
     c_u3: float
@@ -210,6 +212,8 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
             if cc.heading_pr > 0.5:
                 u_rpr, rho, lam = prescribed_term(sigma_r, e, t, cc.c_r4, cc.rho_0, cc.rho_ss,
                                                   cc.a_r, cc.kappa_r, cc.zeta_max)
+                if cc.prescribed_printed > 0.5:
+                    u_rpr = printed_prescribed_term(sigma_r, lam, cc.c_r4)
             rudder = cc.t_d / b * (u_req + u_rrob + u_rpt + u_rpr)
         rudder = min(max(rudder, -cc.delta_max), cc.delta_max)  # E-F7c
 

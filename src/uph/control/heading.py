@@ -69,6 +69,17 @@ def prescribed_term(sigma: float, e: float, t: float, c_r4: float, rho_0: float,
 
 
 @kernel
+def printed_prescribed_term(sigma: float, lam: float, c_r4: float) -> float:
+    """u_rpr = -c_r4 Lambda (sigma + sig^1/2(sigma)), eq (62) exactly as printed.
+
+    Kept only so the printed reading can be run and compared (``controller.prescribed_sign =
+    "printed"``): it adds +c_r4 Lambda (sigma^2 + |sigma|^(3/2)) to V', destabilising
+    whenever Lambda > 0 (E-F9).
+    """
+    return -c_r4 * lam * (sigma + sig(sigma, 0.5))
+
+
+@kernel
 def robust_term(sigma: float, c_r3: float, eps_r: float) -> float:
     """u_rrob = c_r3 sigma / (|sigma| + eps_r), eq (52)."""
     return c_r3 * boundary_layer(sigma, eps_r)

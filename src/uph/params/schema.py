@@ -169,11 +169,13 @@ SCHEMA: dict[str, dict[str, Spec]] = {
 }
 
 CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
-    "controller": {"gamma_rule": ("table", "theory")},
+    "controller": {"gamma_rule": ("table", "theory"), "prescribed_sign": ("proof", "printed")},
 }
 """String-valued keys and their allowed values."""
 
 CHOICE_DOCS = {
+    "controller.prescribed_sign": "sign of u_rpr, eq (62): +c_r4|Lambda| as its proof needs "
+    "('proof') or -c_r4 Lambda as printed ('printed', E-F9)",
     "controller.gamma_rule": "gamma from Table 4 ('table') or gamma = 1 - 2p as the proof needs "
     "('theory')",
 }

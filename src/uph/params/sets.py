@@ -146,6 +146,7 @@ class ControllerGains:
     eps0: float
     rate_hz: float
     gamma_rule: str = "table"
+    prescribed_sign: str = "proof"
 
     @property
     def gamma_u_eff(self) -> float:
