@@ -128,7 +128,7 @@ def test_table5_claim_is_the_ratio_of_the_runs(reproduced):
                      if c["id"] == "table5-itae-ratio" and c["model"] == model)
         assert claim["measured"] == pytest.approx(ratio, rel=1e-5)
         expected = ("reproduced" if abs(ratio - 0.78) <= 0.1
-                    else "partial" if ratio < 1 else "not-reproduced")
+                    else "partial" if ratio <= 0.95 else "not-reproduced")
         assert claim["status"] == expected
 
 

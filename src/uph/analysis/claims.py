@@ -54,10 +54,14 @@ def _claim(cid: str, paper: float | None, measured: float | None, model: str, st
             "depends_on": DEPENDS_ON.get(cid, "")}
 
 
+CLEARLY_BETTER = 0.95
+"""A ratio at or below this shows the paper's direction (P&PTSMC_2nd better by >= 5 %)."""
+
+
 def _ratio_status(measured: float, paper: float, tol: float) -> str:
     if abs(measured - paper) <= tol:
         return REPRODUCED
-    return PARTIAL if measured < 1.0 else NOT_REPRODUCED
+    return PARTIAL if measured <= CLEARLY_BETTER else NOT_REPRODUCED
 
 
 def reach_time(ds: xr.Dataset, var: str, fraction: float = 0.01) -> float | None:
@@ -131,11 +135,11 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
         r = pp["heading"]["itae_deg_s"] / pt["heading"]["itae_deg_s"]
         c.append(_claim("table5-itae-ratio", 0.78, r, model, _ratio_status(r, 0.78, 0.1),
                         "ITAE(P&PTSMC_2nd)/ITAE(PTSMC_2nd), paper-porpoising; reproduced within "
-                        "+-0.1, partial if below 1"))
+                        "+-0.1, partial if at most 0.95 (the paper's direction)"))
         r = pp["heading"]["max_abs_error_deg"] / pt["heading"]["max_abs_error_deg"]
         c.append(_claim("table5-max-error-ratio", 0.37, r, model, _ratio_status(r, 0.37, 0.1),
                         "max|e| ratio P&PTSMC_2nd/PTSMC_2nd, paper-porpoising; reproduced within "
-                        "+-0.1, partial if below 1"))
+                        "+-0.1, partial if at most 0.95 (the paper's direction)"))
         e_pp, e_pt = pp["heading"]["max_abs_error_deg"], pt["heading"]["max_abs_error_deg"]
         both = (e_pp <= 5.0, e_pt > 5.0)
         c.append(_claim("fig11d-within-5deg", 5.0, e_pp, model,
@@ -154,10 +158,11 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                             "TSMC_2nd diverged under the disturbance while PTSMC_2nd did not"))
         else:
             e2 = t2["heading"]["max_abs_error_deg"]
-            status = REPRODUCED if e2 > 2.0 * e_pt else PARTIAL if e2 > e_pt else NOT_REPRODUCED
+            status = (REPRODUCED if e2 > 2.0 * e_pt else PARTIAL if e2 > 1.2 * e_pt
+                      else NOT_REPRODUCED)
             c.append(_claim("fig11b-tsmc2nd-unstable", None, e2, model, status,
                             f"TSMC_2nd max|e| {e2:.3g} deg vs PTSMC_2nd {e_pt:.3g} deg; "
-                            "reproduced if > 2x (or diverged), partial if larger"))
+                            "reproduced if > 2x (or diverged), partial if > 1.2x"))
 
     # Fig. 7: TSMC_1st oscillates under the rudder lag, TSMC_2nd settles
     k1, k2 = ("paper-step", "tsmc-1st", model), ("paper-step", "tsmc-2nd", model)
