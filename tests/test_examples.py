@@ -29,3 +29,23 @@ def test_recorded_measurements_match_the_simulator():
     rows = np.loadtxt(EXAMPLES / "data" / "measurements.csv", delimiter=",", skiprows=1)
     ds = uph.simulate("paper-sine", controller="pptsmc-2nd", duration=10.0, log_rate_hz=50.0)
     assert np.allclose(rows[:, 6], ds.psi.values, atol=1e-8)
+
+
+def test_own_boat_file_loads_and_runs(capsys):
+    from uph.cli import main
+
+    p = uph.params.load(EXAMPLES / "myboat.toml")
+    assert p.name == "myboat" and p.hull.m == 24.0 and p.rudder.t_d == 0.6
+    assert p.rudder.rate_max == 20.0 * DEG and p.controller.c_r4 == 5.0
+    assert p.planing.C_f == uph.params.load("physical").planing.C_f  # inherited from the base
+    assert p.entries["hull.I_z"].source == "bifilar pendulum test"
+    assert main(["run", "paper-step", "--controller", "pptsmc-2nd", "--config",
+                 str(EXAMPLES / "myboat.toml")]) == 0
+    assert "paper-step / pptsmc-2nd / myboat" in capsys.readouterr().out
+
+
+def test_study_example_is_valid():
+    from uph.studies.study import load_study
+
+    study = load_study(EXAMPLES / "study.toml")
+    assert study.n_runs == 20 * 4 * 2
