@@ -1,5 +1,8 @@
-"""Fit disturbance.heading_coupling of the paper model (run deliberately, then copy the value
-into src/uph/params/data/paper.toml; tests/test_calibration.py checks it still holds)."""
+"""Fit disturbance.heading_coupling of the paper model.
+
+Run deliberately, then copy the value into src/uph/params/data/paper.toml;
+tests/test_reproduce.py::test_fitted_gain_reproduces_its_one_number checks it still holds.
+"""
 
 from uph.studies.calibrate import TARGET_MAX_ERROR_DEG, fit_heading_coupling
 

@@ -92,10 +92,11 @@ def test_state_evolves_between_ticks():
     ref = Reference(u_d=15 * KNOT, psi_d=30 * DEG)
     cmd0, s1, diag0 = ctrl.step(s0, m0, ref)
     assert cmd0.thrust > 0.0 and cmd0.rudder > 0.0
-    assert diag0["P_u"] == P.controller.P_min  # not started: floor
+    # P_u is the thrust the propeller gives over this tick (this tick's command, limited)
+    assert diag0["P_u"] == pytest.approx(min(max(cmd0.thrust, P.thrust.min), P.thrust.max))
     m1 = Measurement(t=1e-3, eta=[0.0] * 6, nu=[0.0] * 6, delta=0.0)
-    _, s2, diag1 = ctrl.step(s1, m1, ref)
-    assert diag1["P_u"] == pytest.approx(min(cmd0.thrust, P.thrust.max))
+    cmd1, s2, diag1 = ctrl.step(s1, m1, ref)
+    assert diag1["P_u"] == min(max(cmd1.thrust, P.thrust.min), P.thrust.max)
     assert s2[autopilot.S_INTEGRAL] > s1[autopilot.S_INTEGRAL] == 0.0
 
 
@@ -221,7 +222,7 @@ def test_gamma_rule_invalid():
     ({"controller.T_cr": 0.0}, r"controller\.T_cr.*\(0, inf\)"),
     ({"controller.T_cr": -3.0}, r"controller\.T_cr.*\(0, inf\)"),
     ({"controller.alpha_1": 9 / 16}, r"controller\.alpha_1.*eq \(48\)"),
-    ({"controller.alpha_2": 0.6}, r"controller\.alpha_1.*eq \(48\)"),
+    ({"controller.alpha_2": 0.6, "controller.alpha_1": 0.6}, r"controller\.alpha_1.*eq \(48\)"),
 ])
 def test_bad_controller_parameters(override, pattern):
     with pytest.raises(ParameterError, match=pattern) as info:
@@ -264,3 +265,55 @@ def test_prescribed_sign_reading_switches_the_term():
         assert (printed == pytest.approx(proof)) == (e < 0)  # they agree only when Lambda < 0
     with pytest.raises(ParameterError, match="prescribed_sign"):
         p.replace({"controller.prescribed_sign": "minus"})
+
+
+@settings(max_examples=200, deadline=None)
+@given(e=st.floats(-1.0, 1.0), de=st.floats(-0.5, 0.5), dde=st.floats(-0.5, 0.5),
+       delta=st.floats(-0.5, 0.5), thrust=st.floats(20.0, 1500.0),
+       jerk_d=st.floats(-0.1, 0.1))
+def test_heading_law_51_makes_sigma_dot_the_reaching_law(e, de, dde, delta, thrust, jerk_d):
+    """On the reduced plant psi''' = (b/t_d)(u_r - delta) of (44), the corrected (51) with
+    u_r = t_d/b (u_req + u_rrob + u_rpt) gives sigma' = -(c1 s + c2 sig^1/2 s + u_rrob + u_rpt):
+    every sign of (51) is pinned (the printed signs of E-F6 fail this)."""
+    from uph.control import heading
+    from uph.control.terms import sig, sig_reg_prime
+
+    p = uph.params.load("paper")
+    g, t_d = p.controller, p.rudder.t_d
+    b = p.rudder.x_delta * thrust / (p.hull.I_z + p.added_mass.A_66)
+    s = heading.second_order_surface(e, de, dde, g.k_r1, g.k_r2, g.alpha_1, g.alpha_2, g.eps0)
+    u_req = heading.second_order_equivalent(s, e, de, dde, jerk_d, heading.lag_drift(delta, b, t_d),
+                                            g.c_r1, g.c_r2, g.k_r1, g.k_r2, g.alpha_1, g.alpha_2,
+                                            g.eps0)
+    u_rrob = heading.robust_term(s, g.c_r3, g.eps_r)
+    u_rpt = heading.heading_predefined_term(s, g.p_r, g.T_cr, g.gamma_r)
+    u_r = t_d / b * (u_req + u_rrob + u_rpt)
+    psi_jerk = b / t_d * (u_r - delta)
+    sigma_dot = (jerk_d - psi_jerk + g.k_r2 * sig_reg_prime(de, g.alpha_2, g.eps0) * dde
+                 + g.k_r1 * sig_reg_prime(e, g.alpha_1, g.eps0) * de)
+    reaching = g.c_r1 * s + g.c_r2 * sig(s, 0.5) + u_rrob + u_rpt
+    assert sigma_dot == pytest.approx(-reaching, rel=1e-9, abs=1e-9)
+    assert s * sigma_dot <= 1e-12  # V' = sigma sigma' <= 0
+
+
+def test_step_uses_the_printed_prescribed_term_when_asked():
+    p = uph.params.load("paper")
+    meas = Measurement(t=2.0, eta=[0, 0, 0, 0, 0, 0.05], nu=[7.0, 0, 0, 0, 0, 0.01], delta=0.0)
+    ref = Reference(u_d=7.7, psi_d=0.2)
+    out = {}
+    for sign in ("proof", "printed"):
+        ctrl = make("pptsmc-2nd", p.replace({"controller.prescribed_sign": sign}))
+        state = ctrl.initial_state()
+        _, state, _ = ctrl.step(state, meas, ref)
+        later = Measurement(t=2.001, eta=meas.eta, nu=meas.nu, delta=0.0)
+        _, _, out[sign] = ctrl.step(state, later, ref)
+    lam, sigma = out["proof"]["lambda_pr"], out["proof"]["sigma_r"]
+    assert lam > 0 and sigma != 0  # e > 0: the case where the two readings differ
+    assert out["proof"]["u_rpr"] == pytest.approx(-out["printed"]["u_rpr"])
+    assert np.sign(out["proof"]["u_rpr"]) == np.sign(sigma)
+
+
+def test_alpha_1_follows_alpha_2_by_eq_48():
+    q = P.replace({"controller.alpha_2": 0.6})
+    assert q.controller.alpha_1 == pytest.approx(0.6 / 1.4)
+    assert q.entries["controller.alpha_1"].source.startswith("eq (48)")

@@ -359,10 +359,7 @@ def test_metrics_mismatched_surge_steps_raise():
 def test_metrics_heading_without_step(kind, size):
     m = metrics(make_dataset(kind=kind, size_rad=size))
     assert m["heading"]["overshoot_deg"] is None
-    if kind == "sine":  # settling is still measured against 2 % of the amplitude
-        assert m["heading"]["settling_time_s"] == pytest.approx(LN50, abs=1e-3)
-    else:
-        assert m["heading"]["settling_time_s"] is None
+    assert m["heading"]["settling_time_s"] is None  # the contract: null where no step
     # the integrals do not depend on the reference kind
     assert m["heading"]["itae_deg_s"] == pytest.approx(E0_DEG, rel=1e-5)
 
@@ -373,7 +370,6 @@ def test_metrics_rudder_rate_from_position_when_rate_missing():
 
 
 def test_metrics_survives_netcdf_round_trip(tmp_path):
-    pytest.importorskip("scipy")
     ds = make_dataset()
     path = tmp_path / "run.nc"
     try:

@@ -80,16 +80,19 @@ def _check_output_file(path: Path, suffix: str) -> None:
 def _cmd_run(args: argparse.Namespace) -> int:
     from uph.analysis import metrics
     from uph.io import write_netcdf
-    from uph.params import load
+    from uph.params import Params, load
     from uph.sim import MODELS, simulate
 
     overrides = _parse_sets(args.set)
     if args.out is not None:
         _check_output_file(Path(args.out), ".nc")
+    if args.config is not None and args.model is not None:
+        raise ParameterError("--config and --model: give one (a config file names its base)")
+    model: Params | str
     if args.config is not None:
         model = load(args.config)
-    elif args.model in MODELS:
-        model = args.model
+    elif (args.model or "paper") in MODELS:
+        model = args.model or "paper"
     else:
         raise ParameterError(f"--model '{args.model}' unknown (allowed: {', '.join(MODELS)})")
     ds = simulate(args.scenario, controller=args.controller, model=model, dt=args.dt,
@@ -186,7 +189,7 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate one scenario with one controller")
     run.add_argument("scenario")
     run.add_argument("--controller", default=None, help="controller id (see `uph list`)")
-    run.add_argument("--model", default="paper", help="paper or physical")
+    run.add_argument("--model", default=None, help="paper (default) or physical")
     run.add_argument("--dt", type=_positive_float("--dt"), default=1e-3, help="RK4 step [s]")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="override a parameter, in the unit `uph list` shows")

@@ -27,9 +27,20 @@ from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
 from uph.params import Params
 from uph.scenarios.registry import PAPER_SCENARIOS
-from uph.sim.simulate import resolve_params, simulate
+from uph.sim.simulate import resolve_params, simulate, step_counts
 
-ACTUATOR_RUN: RunKey = ("rudder-step", "open-loop", "")
+ACTUATOR_RUN = ("rudder-step", "open-loop")
+"""The actuator test of Fig. 5 (scenario, controller), run for every model."""
+
+EMPTY_METRICS: dict[str, dict[str, None]] = {
+    "heading": dict.fromkeys(("itae_deg_s", "iae_deg_s", "max_abs_error_deg", "settling_time_s",
+                              "overshoot_deg")),
+    "surge": dict.fromkeys(("itae_kn_s", "max_abs_error_kn", "settling_time_s")),
+    "rudder": dict.fromkeys(("max_abs_deg", "max_rate_deg_s")),
+    "thrust": dict.fromkeys(("max_abs_n",)),
+    "prescribed_bound": dict.fromkeys(("max_abs_error_over_rho",)),
+}
+"""The metric keys of a run that diverged, all null (metrics.json keeps one shape)."""
 
 
 ASSUMPTIONS: tuple[tuple[str, str], ...] = (
@@ -66,13 +77,13 @@ SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]]
         ("rudder.t_d", 0.5), ("rudder.t_d", 1.8),
         ("disturbance.heading_coupling", lambda p: 0.5 * p.disturbance.heading_coupling),
         ("disturbance.heading_coupling", lambda p: 1.5 * p.disturbance.heading_coupling),
-        ("damping.D_66", 0.1), ("damping.D_66", 3.6),
+        ("damping.D_66", 0.1), ("damping.D_66", 23.0),
         *_READINGS,
     ),
     "physical": (
         ("rudder.t_d", 0.5), ("rudder.t_d", 1.8),
         ("restoring.K_55", 430.0), ("restoring.K_55", 1100.0),
-        ("damping.D_66", 0.1), ("damping.D_66", 3.6),
+        ("damping.D_66", 0.1), ("damping.D_66", 23.0),
         *_READINGS,
     ),
 }
@@ -185,6 +196,7 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     """Run everything, write the contract's files into ``out``, return metrics.json's dict."""
     from uph.report import build_report, make_figures
 
+    step_counts(300.0, dt, 1000.0, 100.0)  # a bad dt is refused before anything is written
     prepare_output(out)
     keys = [(s, c, m) for m in models for s in PAPER_SCENARIOS for c in PAPER_CONTROLLERS]
     keys += [(ACTUATOR_RUN[0], ACTUATOR_RUN[1], m) for m in models]
@@ -194,6 +206,7 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     results = run_all(keys, dt, bar, workers)
 
     runs: dict[RunKey, xr.Dataset] = {}
+    written: set[str] = set()
     per_run: dict[RunKey, dict | None] = {}
     doc_runs: list[dict[str, Any]] = []
     for key, (ds, err) in results.items():
@@ -201,10 +214,13 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
         if ds is None:
             per_run[key] = None
             doc_runs.append({"scenario": scenario, "controller": controller, "model": model,
-                             "dt_s": dt, "status": "diverged", "error": err})
+                             "dt_s": dt, "duration_s": None, **EMPTY_METRICS,
+                             "status": "diverged", "error": err})
             continue
         runs[key] = ds
-        write_netcdf(ds, out / "runs" / f"{scenario}__{controller}__{model}.nc")
+        path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
+        write_netcdf(ds, path)
+        written.add(path.name)
         m = run_metrics(ds)
         m["status"] = "ok"
         per_run[key] = m
@@ -216,6 +232,14 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     figures: list[Path] = []
     for model in models:
         figures += make_figures(runs, out / "figures", model)
+    # Files of an earlier invocation that this one did not write would disagree with
+    # metrics.json (another --model, or a run that now diverges): remove them.
+    for stale in (out / "runs").glob("*.nc"):
+        if stale.name not in written:
+            stale.unlink()
+    for stale in (out / "figures").glob("fig*.png"):
+        if stale not in figures:
+            stale.unlink()
     build_report(runs, doc, figures, sens, list(ASSUMPTIONS), out / "report.html",
                  docs_href=_docs_href(out))
     write_text(out / "metrics.json", json.dumps(doc, indent=2) + "\n")

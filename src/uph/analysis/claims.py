@@ -58,19 +58,23 @@ CLEARLY_BETTER = 0.95
 """A ratio at or below this shows the paper's direction (P&PTSMC_2nd better by >= 5 %)."""
 
 
-def _ratio_status(measured: float, paper: float, tol: float) -> str:
-    if abs(measured - paper) <= tol:
+RATIO_TOLERANCE = 0.2
+"""A Table 5 ratio is reproduced within +-20 % of the paper's value."""
+
+
+def _ratio_status(measured: float, paper: float, rel: float = RATIO_TOLERANCE) -> str:
+    if abs(measured - paper) <= rel * paper:
         return REPRODUCED
     return PARTIAL if measured <= CLEARLY_BETTER else NOT_REPRODUCED
 
 
 def reach_time(ds: xr.Dataset, var: str, fraction: float = 0.01) -> float | None:
-    """First time |var| falls below ``fraction`` of its initial magnitude (E-D8 tolerance)."""
+    """Time after which |var| stays within ``fraction`` of its initial magnitude (an event
+    tolerance, not exact zero: E-D8); None if it is outside at the end."""
     y = np.abs(ds[var].values)
     if y[0] == 0.0:
         return 0.0
-    below = np.nonzero(y <= fraction * y[0])[0]
-    return float(ds.time.values[below[0]]) if below.size else None
+    return settling_time(ds.time.values, y, fraction * y[0])
 
 
 def rise_time(ds: xr.Dataset, var: str, target: float, fraction: float = 0.98) -> float | None:
@@ -100,7 +104,7 @@ def convergence_time(ds: xr.Dataset, band_deg: float, t_end: float) -> float | N
 def tail_max_abs_deg(ds: xr.Dataset, var: str, seconds: float) -> float:
     """max |var| [deg] over the last ``seconds`` of the run."""
     t = ds.time.values
-    return float(np.degrees(np.abs(ds[var].values[t >= t[-1] - seconds]).max()))
+    return float(np.abs(ds[var].values[t >= t[-1] - seconds]).max() / DEG)
 
 
 def evaluate_claims(metrics: Mapping[RunKey, dict | None], runs: Mapping[RunKey, xr.Dataset],
@@ -133,19 +137,19 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
     # Table 5
     if pt and pp:
         r = pp["heading"]["itae_deg_s"] / pt["heading"]["itae_deg_s"]
-        c.append(_claim("table5-itae-ratio", 0.78, r, model, _ratio_status(r, 0.78, 0.1),
+        c.append(_claim("table5-itae-ratio", 0.78, r, model, _ratio_status(r, 0.78),
                         "ITAE(P&PTSMC_2nd)/ITAE(PTSMC_2nd), paper-porpoising; reproduced within "
-                        "+-0.1, partial if at most 0.95 (the paper's direction)"))
+                        "+-20 %, partial if at most 0.95 (the paper's direction)"))
         r = pp["heading"]["max_abs_error_deg"] / pt["heading"]["max_abs_error_deg"]
-        c.append(_claim("table5-max-error-ratio", 0.37, r, model, _ratio_status(r, 0.37, 0.1),
+        c.append(_claim("table5-max-error-ratio", 0.37, r, model, _ratio_status(r, 0.37),
                         "max|e| ratio P&PTSMC_2nd/PTSMC_2nd, paper-porpoising; reproduced within "
-                        "+-0.1, partial if at most 0.95 (the paper's direction)"))
+                        "+-20 %, partial if at most 0.95 (the paper's direction)"))
         e_pp, e_pt = pp["heading"]["max_abs_error_deg"], pt["heading"]["max_abs_error_deg"]
         both = (e_pp <= 5.0, e_pt > 5.0)
         c.append(_claim("fig11d-within-5deg", 5.0, e_pp, model,
-                        REPRODUCED if all(both) else PARTIAL if any(both) else NOT_REPRODUCED,
+                        REPRODUCED if all(both) else NOT_REPRODUCED,
                         f"P&PTSMC_2nd max|e| {e_pp:.3g} deg must be <= 5 and PTSMC_2nd's "
-                        f"{e_pt:.3g} deg > 5"))
+                        f"{e_pt:.3g} deg > 5 (both)"))
     else:
         for cid in ("table5-itae-ratio", "table5-max-error-ratio", "fig11d-within-5deg"):
             c.append(_claim(cid, None, None, model, NOT_RUN, "a paper-porpoising run diverged"))
@@ -174,20 +178,25 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                         REPRODUCED if all(both) else PARTIAL if any(both) else NOT_REPRODUCED,
                         f"max|e| over the last 20 s: TSMC_1st {osc:.3g} deg (> 2 deg: sustained), "
                         f"TSMC_2nd {calm:.2g} deg (< 0.6 deg: settled)"))
-    elif k2 in runs:
-        c.append(_claim("fig7-tsmc1st-oscillates", None, math.inf, model, REPRODUCED,
-                        "TSMC_1st diverged (unbounded) while TSMC_2nd settled"))
+    elif k2 in runs and _get(metrics, *k1) is None and k1 in metrics:
+        calm = tail_max_abs_deg(runs[k2], "heading_error", 20.0)
+        c.append(_claim("fig7-tsmc1st-oscillates", None, math.inf, model,
+                        REPRODUCED if calm < 0.6 else PARTIAL,
+                        f"TSMC_1st diverged (unbounded); TSMC_2nd {calm:.2g} deg over the last "
+                        "20 s (< 0.6 deg: settled)"))
 
     # Figs 6, 8: PTSMC surge settles faster than TSMC
     for cid, sc in (("fig6-surge-ptsmc-faster", "paper-step"),
                     ("fig8-surge-ptsmc-faster", "paper-sine")):
         a, b = _get(metrics, sc, "tsmc-2nd", model), _get(metrics, sc, "ptsmc-2nd", model)
         if a and b and a["surge"]["settling_times_s"] and b["surge"]["settling_times_s"]:
-            ta = [x for x in a["surge"]["settling_times_s"] if x is not None]
-            tb = [x for x in b["surge"]["settling_times_s"] if x is not None]
-            faster = sum(x < y for x, y in zip(tb, ta, strict=False))
-            r = float(np.mean(tb) / np.mean(ta)) if ta and tb else math.nan
-            n = len(ta)
+            pairs = list(zip(a["surge"]["settling_times_s"], b["surge"]["settling_times_s"],
+                             strict=True))  # (TSMC, PTSMC) per step; None: never settled
+            faster = sum(tp is not None and (tt is None or tp < tt) for tt, tp in pairs)
+            settled = [(tt, tp) for tt, tp in pairs if tt is not None and tp is not None]
+            r = (float(np.mean([tp for _, tp in settled]) / np.mean([tt for tt, _ in settled]))
+                 if settled else math.nan)
+            n = len(pairs)
             status = REPRODUCED if faster == n else PARTIAL if faster else NOT_REPRODUCED
             c.append(_claim(cid, None, r, model, status,
                             f"mean surge settling PTSMC/TSMC (2 % band per step); PTSMC faster at "
@@ -200,6 +209,8 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
         if conv_a is not None and conv_b is not None and conv_b > 0:
             r = conv_a / conv_b
             status = REPRODUCED if 3.0 <= r <= 5.0 else PARTIAL if r > 1.2 else NOT_REPRODUCED
+        elif conv_b == 0.0 and conv_a:  # PTSMC_2nd never leaves the band: faster, not 4x
+            r, status = math.inf, PARTIAL
         else:
             r, status = math.nan, NOT_REPRODUCED
         c.append(_claim("fig9-heading-4x-faster", 4.0, r, model, status,
@@ -217,16 +228,17 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                         "time to 98 % of a 30 deg step, +-0.3 s; t_d was chosen from this "
                         "claim (E-C3), so it checks consistency, not a prediction"))
 
-    # Predefined time: sigma reaches zero within T_c = 3 s
-    for cid, var, sc in (("predefined-time-heading", "sigma_r", "paper-step"),
-                         ("predefined-time-surge", "sigma_u", "paper-step")):
-        k = (sc, "ptsmc-2nd", model)
+    # Predefined time: sigma reaches zero within T_c = 3 s (and stays there)
+    for cid, var in (("predefined-time-heading", "sigma_r"), ("predefined-time-surge", "sigma_u")):
+        k, base = ("paper-step", "ptsmc-2nd", model), ("paper-step", "tsmc-2nd", model)
         if k in runs:
             tr = reach_time(runs[k], var)
+            tb = reach_time(runs[base], var) if base in runs else None
             ok = tr is not None and tr <= 3.0
             c.append(_claim(cid, 3.0, tr, model, REPRODUCED if ok else NOT_REPRODUCED,
-                            f"first time |{var}| <= 1 % of its initial value, PTSMC_2nd, "
-                            "paper-step; must be <= T_c = 3 s (None: never)"))
+                            f"time after which |{var}| stays <= 1 % of its initial value, "
+                            f"PTSMC_2nd, paper-step; must be <= T_c = 3 s (None: never). "
+                            f"TSMC_2nd, without the predefined-time term: {tb} s"))
 
     # Fig. 10: surge tracking almost unchanged by the disturbance
     a, b = _get(metrics, "paper-sine", "ptsmc-2nd", model), pt
@@ -234,5 +246,6 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
         r = b["surge"]["itae_kn_s"] / a["surge"]["itae_kn_s"]
         c.append(_claim("fig10-surge-unchanged", 1.0, r, model,
                         REPRODUCED if abs(r - 1.0) <= 0.1 else NOT_REPRODUCED,
-                        "surge ITAE with / without the disturbance, PTSMC_2nd; within +-10 %"))
+                        "surge ITAE with / without the disturbance, PTSMC_2nd; within +-10 %. "
+                        "Holds by construction: D_q never enters the surge channel"))
     return c

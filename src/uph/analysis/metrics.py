@@ -315,7 +315,8 @@ def metrics(ds: Any) -> dict[str, Any]:
     Notes
     -----
     - Heading ITAE/IAE/max/final error in deg (ITAE in s·deg); settling into 2 % of
-      ``heading_reference_size_rad`` from t = 0 (None if the kind is "none" or the size 0);
+      ``heading_reference_size_rad`` from t = 0, only for kind "step" (None otherwise, as
+      the contract says: a sine has no step);
       overshoot only for kind "step" with a non-zero size: of ``psi`` past the final
       ``psi_ref``, in deg, with the step taken from ``psi[0]`` (angles wrapped relative to
       the final reference).
@@ -339,7 +340,7 @@ def metrics(ds: Any) -> dict[str, Any]:
     kind = str(attrs.get("heading_reference_kind", "none"))
     size_rad = float(attrs.get("heading_reference_size_rad", 0.0))
     heading_settling: float | None = None
-    if kind != "none" and size_rad != 0.0:
+    if kind == "step" and size_rad != 0.0:  # the contract: null where there is no step
         heading_settling = settling_time(t, e_psi_rad, SETTLING_FRACTION * abs(size_rad), t0=0.0)
     heading_overshoot: float | None = None
     if kind == "step" and size_rad != 0.0:
@@ -410,7 +411,7 @@ def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
     attrs, acc = summary["attrs"], summary["acc"]
     r = _round_sig
     heading_settling: float | None = None
-    if str(attrs.get("heading_reference_kind", "none")) != "none":
+    if str(attrs.get("heading_reference_kind", "none")) == "step":
         heading_settling = None if acc["heading_ended_out"] else max(acc["heading_last_out"], 0.0)
     per_step: list[float | None] = [
         None if ended else max(last, 0.0) for last, ended in summary["surge_steps"]

@@ -11,7 +11,7 @@ Array layouts (float64):
 - measurement (14,): t [s], eta (6) [m, rad], nu (6) [m/s, rad/s], delta [rad]
 - reference (6,): u_d [m/s], u_d' [m/s^2], psi_d [rad], psi_d', psi_d'', psi_d'''
 - command (2,): thrust [N], rudder angle command [rad]
-- state (5,): surge integral, previous psi', previous thrust, previous t, started flag
+- state (5,): surge integral, previous psi', thrust applied this tick, previous t, started flag
 - diagnostics (N_DIAG,): see ``DIAG_NAMES``
 """
 
@@ -164,7 +164,7 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
     delta = meas[13]
     u_d, u_d_dot = ref[0], ref[1]
     psi_d, psi_d_dot, psi_d_ddot, psi_d_dddot = ref[2], ref[3], ref[4], ref[5]
-    integral, psi_dot_prev, thrust_prev = state[S_INTEGRAL], state[S_PSI_DOT], state[S_THRUST]
+    integral, psi_dot_prev = state[S_INTEGRAL], state[S_PSI_DOT]
     t_prev, started = state[S_TIME], state[S_STARTED] > 0.5
     dt = t - t_prev if started else 0.0
     k = _schedule_index(t, cc.schedule_t)
@@ -180,21 +180,23 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
     e = wrap_angle(psi_d - psi)
     de = psi_d_dot - psi_dot
     dde = psi_d_ddot - psi_ddot
-    P_u = max(thrust_prev, cc.P_min) if started else cc.P_min
-    b = cc.x_delta * P_u / cc.I_z
-
     rho = funnel(t, cc.rho_0, cc.rho_ss, cc.a_r)
     lam = u_eq = u_rob = u_pt = u_req = u_rrob = u_rpt = u_rpr = 0.0
     if cc.open_loop > 0.5:
         thrust = scheduled_thrust
         rudder = scheduled_rudder
         sigma_r = 0.0
+        P_u = thrust
     else:
         f_u = surge_coupling(v, w, p, q, r, cc.x_g, cc.y_g, cc.z_g)
         u_eq, u_rob, u_pt = surge_law(sigma_u, e_u, u_d_dot, f_u, cc.c_u1, cc.c_u2, cc.c_u3,
                                       cc.k_u1, cc.k_u2, cc.eps_u, cc.surge_pt, cc.p_u, cc.T_cu,
                                       cc.gamma_u)
         thrust = cc.mass * (u_eq + u_rob + u_pt)
+        # P_u of (39)/(50): the thrust the propeller will give over this tick (this tick's
+        # command within its limits), floored because the law divides by it (E-F7b).
+        P_u = max(min(max(thrust, cc.thrust_min), cc.thrust_max), cc.P_min)
+        b = cc.x_delta * P_u / cc.I_z
         if cc.heading_order < 1.5:
             f_r = (cc.I_x - cc.I_y) / cc.I_z * p * q
             sigma_r = first_order_surface(e, de, cc.k_r2, cc.alpha_2, cc.eps0)

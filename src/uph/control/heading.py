@@ -57,7 +57,8 @@ def prescribed_term(sigma: float, e: float, t: float, c_r4: float, rho_0: float,
                     ) -> tuple[float, float, float]:
     """u_rpr = +c_r4 |Lambda| (sigma + sig^1/2(sigma)), eq (62) with the sign of its proof.
 
-    The printed -c_r4 Lambda (...) is destabilising whenever e and sigma share a sign (E-F9).
+    The printed -c_r4 Lambda (...) adds +c_r4 Lambda (sigma^2 + |sigma|^(3/2)) to V', which is
+    destabilising whenever Lambda > 0, i.e. e > 0 (E-F9).
 
     Returns
     -------

@@ -55,7 +55,22 @@ def apply_overrides(params: Params, overrides: dict[str, Any]) -> Params:
             raise ParameterError(f"unknown parameter key '{key}' (see `uph list` for the keys)")
         old = entries[key]
         entries[key] = Entry(_coerce(key, value), old.unit, "override")
+    _alpha_1_follows(entries, set(overrides))
     return _build(params.name, entries)
+
+
+def _alpha_1_follows(entries: dict[str, Entry], changed: set[str]) -> None:
+    """Where alpha_2 was changed and alpha_1 was not, set alpha_1 by eq (48).
+
+    alpha_1 = alpha_2 / (2 - alpha_2) is not a free choice; an explicit alpha_1 that breaks it
+    is still refused by the cross-checks.
+    """
+    a2, a1 = "controller.alpha_2", "controller.alpha_1"
+    if a2 in changed and a1 not in changed:
+        value = entries[a2].value
+        if isinstance(value, float) and value != 2.0:
+            entries[a1] = Entry(value / (2.0 - value), entries[a1].unit,
+                                "eq (48): alpha_2 / (2 - alpha_2)")
 
 
 def _coerce(key: str, value: Any) -> float | str:
@@ -93,6 +108,7 @@ def _read_entries(name_or_path: str | Path, depth: int) -> tuple[dict[str, Entry
             base_path = str(Path(name_or_path).parent / base)
         base_entries, _ = _read_entries(base_path, depth + 1)
     entries = dict(base_entries)
+    changed: set[str] = set()
     for section, table in doc.items():
         if section not in SECTIONS or not isinstance(table, dict):
             raise ParameterError(
@@ -103,6 +119,9 @@ def _read_entries(name_or_path: str | Path, depth: int) -> tuple[dict[str, Entry
             if dotted not in all_keys():
                 raise ParameterError(f"{name}: unknown parameter key '{dotted}'")
             entries[dotted] = _entry(dotted, raw, entries.get(dotted), name)
+            changed.add(dotted)
+    if base_entries:
+        _alpha_1_follows(entries, changed)
     missing = [k for k in all_keys() if k not in entries]
     if missing:
         raise ParameterError(f"{name}: missing parameter '{missing[0]}'")

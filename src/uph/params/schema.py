@@ -58,6 +58,8 @@ class Spec:
         return f"{left}{lo}, {hi}{right}{u}"
 
 
+# Unit "SI": an SI gain whose dimension the law's fractional powers fix (k sig^a(x) must have
+# the units of the term it adds to), e.g. k_r1 in rad^(1 - alpha_1)/s^2.
 POS: dict[str, Any] = {"lo": 0.0, "lo_open": True}
 NONNEG: dict[str, Any] = {"lo": 0.0}
 HALF_PI = math.pi / 2
@@ -127,24 +129,25 @@ SCHEMA: dict[str, dict[str, Spec]] = {
     },
     "controller": {
         "c_u1": Spec("1/s", **POS, doc="surge reaching gain, eq (30)"),
-        "c_u2": Spec("1", **POS, doc="surge reaching gain on sig^1/2, eq (30)"),
+        "c_u2": Spec("SI", **POS, doc="surge reaching gain on sig^1/2, eq (30)"),
         "c_u3": Spec("m/s^2", **POS, doc="surge robust gain, eq (31)"),
         "k_u1": Spec("1/s", **POS, doc="surge surface gain, eq (27)"),
-        "k_u2": Spec("1", **POS, doc="surge surface gain on sig^1/2, eq (27)"),
-        "eps_u": Spec("1", lo=0.0, hi=1.0, lo_open=True, doc="surge boundary layer, eq (31)"),
+        "k_u2": Spec("SI", **POS, doc="surge surface gain on sig^1/2, eq (27)"),
+        "eps_u": Spec("m/s", lo=0.0, hi=1.0, lo_open=True, doc="surge boundary layer, eq (31)"),
         "T_cu": Spec("s", **POS, doc="surge predefined time, eq (32)"),
         "p_u": Spec("1", lo=0.0, hi=1.0, lo_open=True, doc="surge predefined-time exponent"),
         "gamma_u": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
                         doc="surge predefined-time power (Table 4)"),
         "c_r1": Spec("1/s", **POS, doc="heading reaching gain, eq (51)"),
-        "c_r2": Spec("1", **POS, doc="heading reaching gain on sig^1/2, eq (51)"),
-        "c_r3": Spec("1", **POS, doc="heading robust gain, eq (52)"),
-        "c_r4": Spec("1", **NONNEG, doc="prescribed-performance gain, eq (62); 0 switches it off"),
+        "c_r2": Spec("SI", **POS, doc="heading reaching gain on sig^1/2, eq (51)"),
+        "c_r3": Spec("rad/s^3", **POS, doc="heading robust gain, eq (52)"),
+        "c_r4": Spec("SI", **NONNEG, doc="prescribed-performance gain, eq (62); 0 switches it off"),
         "kappa_r": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
                         doc="funnel transformation scale, eq (23)"),
-        "k_r1": Spec("1", **POS, doc="heading surface gain on sig^alpha_1(e), eq (47)"),
-        "k_r2": Spec("1", **POS, doc="heading surface gain on sig^alpha_2(de), eq (47)"),
-        "eps_r": Spec("1", lo=0.0, hi=1.0, lo_open=True, doc="heading boundary layer, eq (52)"),
+        "k_r1": Spec("SI", **POS, doc="heading surface gain on sig^alpha_1(e), eq (47)"),
+        "k_r2": Spec("SI", **POS, doc="heading surface gain on sig^alpha_2(de), eq (47)"),
+        "eps_r": Spec("rad/s^2", lo=0.0, hi=1.0, lo_open=True,
+                      doc="heading boundary layer, eq (52)"),
         "alpha_1": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
                         doc="exponent on e, eq (47); must equal alpha_2/(2-alpha_2), eq (48)"),
         "alpha_2": Spec("1", lo=0.0, hi=1.0, lo_open=True, hi_open=True,

@@ -13,6 +13,7 @@ import numpy as np
 from uph.errors import SimulationDiverged
 from uph.params import Params, load
 from uph.sim.simulate import simulate
+from uph.units import DEG
 
 TARGET_MAX_ERROR_DEG = 7.02
 """Table 5, PTSMC_2nd maximum absolute heading error [deg]."""
@@ -25,7 +26,7 @@ def max_error_deg(kappa_c: float, p: Params, dt: float = 1e-3) -> float:
         ds = simulate("paper-porpoising", controller="ptsmc-2nd", model=q, dt=dt)
     except SimulationDiverged:
         return math.inf
-    return float(np.degrees(np.abs(ds.heading_error.values).max()))
+    return float(np.abs(ds.heading_error.values).max() / DEG)
 
 
 def fit_heading_coupling(target_deg: float = TARGET_MAX_ERROR_DEG, lo: float = 1e-4,
