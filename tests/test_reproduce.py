@@ -216,3 +216,25 @@ def test_no_nan_in_metrics(reproduced):
             if isinstance(v, float):
                 assert math.isfinite(v), path
     assert np.isfinite([c["measured"] for c in doc["claims"] if c["measured"] is not None]).all()
+
+
+def test_a_diverged_run_is_reported_not_fatal(tmp_path, monkeypatch):
+    import uph.reproduce as rep
+    from uph.errors import SimulationDiverged
+
+    real = rep.simulate
+
+    def diverging(scenario, controller=None, **kw):
+        if scenario == "paper-porpoising" and controller == "tsmc-2nd":
+            raise SimulationDiverged("forced for the test", time=1.0)
+        return real(scenario, controller=controller, **kw)
+
+    monkeypatch.setattr(rep, "simulate", diverging)
+    doc = reproduce(tmp_path / "res", models=("paper",), progress=False)
+    bad = [r for r in doc["runs"] if r["status"] == "diverged"]
+    assert len(bad) == 1 and bad[0]["controller"] == "tsmc-2nd"
+    assert bad[0]["heading"]["max_abs_error_deg"] is None and "forced" in bad[0]["error"]
+    claim = next(c for c in doc["claims"] if c["id"] == "fig11b-tsmc2nd-unstable")
+    assert claim["status"] == "reproduced" and claim["measured"] is None
+    assert not (tmp_path / "res" / "runs" / "paper-porpoising__tsmc-2nd__paper.nc").exists()
+    assert "diverged" in (tmp_path / "res" / "report.html").read_text()

@@ -33,11 +33,6 @@ def rk4_step(x: np.ndarray, dt: float, thrust: float, rudder_cmd: float, disturb
         x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-def new_scratch() -> np.ndarray:
-    """Scratch space for :func:`rk4_step`."""
-    return np.zeros((6, 18))
-
-
 @kernel
 def _integrate(x: np.ndarray, dt: float, n_steps: int, thrust: float, rudder_cmd: float,
                disturbance: float, pc: PlantConstants, out: np.ndarray, every: int) -> None:
