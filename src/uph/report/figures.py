@@ -400,16 +400,7 @@ class _Drawer:
 
     def fig06(self, axes: Sequence[Axes]) -> None:
         sc, ctrls = "paper-step", ("tsmc-2nd", "ptsmc-2nd")
-        labels = {"tsmc-2nd": "TSMC", "ptsmc-2nd": "PTSMC1"}
-        a = _Panel(axes[0], "(a) surge velocity", [], [])
-        self.reference(a, sc, ctrls, "u_ref", KNOT)
-        self.curves(a, sc, ctrls, "u", KNOT, labels)
-        a.ax.set_ylabel("u [kn]")
-        _finish(a)
-        b = _Panel(axes[1], "(b) surge velocity error", [], [])
-        self.curves(b, sc, ctrls, "surge_error", KNOT, labels)
-        b.ax.set_ylabel("u_d − u [kn]")
-        _finish(b)
+        self.surge_panels(axes, sc, ctrls, {"tsmc-2nd": "TSMC", "ptsmc-2nd": "PTSMC1"})
 
     def heading_panel(self, ax: Axes, title: str, sc: str, ctrls: Sequence[str]) -> None:
         p = _Panel(ax, title, [], [])
@@ -436,17 +427,22 @@ class _Drawer:
                              ("tsmc-1st", "tsmc-2nd", "ptsmc-2nd"))
         _finish(c, _error_scale(c))
 
-    def fig08(self, axes: Sequence[Axes]) -> None:
-        sc, ctrls = "paper-sine", ("tsmc-2nd", "ptsmc-2nd")
+    def surge_panels(self, axes: Sequence[Axes], sc: str, ctrls: tuple[str, ...],
+                     labels: dict[str, str] | None = None) -> None:
+        """(a) surge speed with its reference and (b) its error, in knots."""
         a = _Panel(axes[0], "(a) surge velocity", [], [])
         self.reference(a, sc, ctrls, "u_ref", KNOT)
-        self.curves(a, sc, ctrls, "u", KNOT)
+        self.curves(a, sc, ctrls, "u", KNOT, labels)
         a.ax.set_ylabel("u [kn]")
         _finish(a)
         b = _Panel(axes[1], "(b) surge velocity error", [], [])
-        self.curves(b, sc, ctrls, "surge_error", KNOT)
+        self.curves(b, sc, ctrls, "surge_error", KNOT, labels)
         b.ax.set_ylabel("u_d − u [kn]")
         _finish(b)
+
+    def fig08(self, axes: Sequence[Axes]) -> None:
+        sc, ctrls = "paper-sine", ("tsmc-2nd", "ptsmc-2nd")
+        self.surge_panels(axes, sc, ctrls)
         c = _Panel(axes[2], "(c) propulsion force", [], [])
         self.curves(c, sc, ctrls, "thrust", 1.0)
         c.ax.set_ylabel("thrust [N]")
@@ -463,16 +459,7 @@ class _Drawer:
         _finish(c)
 
     def fig10(self, axes: Sequence[Axes]) -> None:
-        sc, ctrls = "paper-porpoising", ("ptsmc-2nd", "pptsmc-2nd")
-        a = _Panel(axes[0], "(a) surge velocity", [], [])
-        self.reference(a, sc, ctrls, "u_ref", KNOT)
-        self.curves(a, sc, ctrls, "u", KNOT)
-        a.ax.set_ylabel("u [kn]")
-        _finish(a)
-        b = _Panel(axes[1], "(b) surge velocity error", [], [])
-        self.curves(b, sc, ctrls, "surge_error", KNOT)
-        b.ax.set_ylabel("u_d − u [kn]")
-        _finish(b)
+        self.surge_panels(axes, "paper-porpoising", ("ptsmc-2nd", "pptsmc-2nd"))
 
     def fig11(self, axes: Sequence[Axes]) -> None:
         sc = "paper-porpoising"
