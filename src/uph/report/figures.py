@@ -401,6 +401,9 @@ class _Drawer:
     def fig06(self, axes: Sequence[Axes]) -> None:
         sc, ctrls = "paper-step", ("tsmc-2nd", "ptsmc-2nd")
         self.surge_panels(axes, sc, ctrls, {"tsmc-2nd": "TSMC", "ptsmc-2nd": "PTSMC1"})
+        for ax in axes[:2]:
+            ax.set_xlim(0.0, 5.0)  # the surge transient is over in about a second
+            ax.set_title(ax.get_title(loc="left") + " (first 5 s)", loc="left")
 
     def heading_panel(self, ax: Axes, title: str, sc: str, ctrls: Sequence[str]) -> None:
         p = _Panel(ax, title, [], [])
