@@ -89,8 +89,9 @@ def _round_sig(x: float | None, digits: int = SIGNIFICANT_DIGITS) -> float | Non
 
 
 def _wrap(angle_rad: FloatArray) -> FloatArray:
-    """Wrap angles to [-pi, pi)."""
-    return np.asarray((angle_rad + math.pi) % (2.0 * math.pi) - math.pi, dtype=np.float64)
+    """Wrap angles to (-pi, pi], the convention of the controllers' ``wrap_angle``."""
+    w = np.asarray((angle_rad + math.pi) % (2.0 * math.pi) - math.pi, dtype=np.float64)
+    return np.where(w == -math.pi, math.pi, w)
 
 
 # ----------------------------------------------------------------------- array metrics
