@@ -378,3 +378,15 @@ def test_metrics_survives_netcdf_round_trip(tmp_path):
         pytest.skip(f"no netCDF backend: {exc}")
     with xr.open_dataset(path) as loaded:
         assert metrics(loaded.load()) == metrics(ds)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(-50.0, 50.0))
+def test_metrics_and_controllers_wrap_angles_alike(a):
+    from uph.analysis.metrics import _wrap
+    from uph.control.autopilot import wrap_angle
+
+    w = float(_wrap(np.array([a]))[0])
+    assert -math.pi < w <= math.pi
+    assert w == pytest.approx(wrap_angle(a), abs=1e-12)
+    assert math.sin(w) == pytest.approx(math.sin(a), abs=1e-9)
