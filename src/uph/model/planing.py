@@ -10,6 +10,7 @@ import math
 
 from uph.jit import kernel
 from uph.params.sets import Hull, Planing
+from uph.units import DEG
 
 
 @kernel
@@ -28,8 +29,8 @@ def mean_velocity_ratio(lambda_w: float, tau: float, beta: float) -> float:
     float
         0.97715 for the paper's hull (0.99964 if radians were fed by mistake).
     """
-    tau_deg = math.degrees(tau)
-    beta_deg = math.degrees(beta)
+    tau_deg = tau / DEG
+    beta_deg = beta / DEG
     cl0 = 0.012 * math.sqrt(lambda_w) * tau_deg**1.1
     cl_beta = cl0 - 0.0065 * beta_deg * cl0**0.6
     return math.sqrt(1.0 - cl_beta / (lambda_w * math.cos(tau)))

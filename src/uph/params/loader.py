@@ -14,7 +14,7 @@ import numpy as np
 from uph.errors import ParameterError
 from uph.params.schema import CHOICES, SCHEMA, all_keys
 from uph.params.sets import SECTIONS, Entry, Params
-from uph.units import TO_SI
+from uph.units import DEG, TO_SI
 
 NAMED_SETS = ("paper", "physical")
 """Parameter sets shipped with the package (``src/uph/params/data/NAME.toml``)."""
@@ -220,8 +220,8 @@ def _cross_checks(p: Params) -> None:
         )
     if not g.rho_ss < g.rho_0:
         raise ParameterError(
-            f"controller.rho_ss = {math.degrees(g.rho_ss):g} deg: must be below "
-            f"controller.rho_0 = {math.degrees(g.rho_0):g} deg"
+            f"controller.rho_ss = {g.rho_ss / DEG:g} deg: must be below "
+            f"controller.rho_0 = {g.rho_0 / DEG:g} deg"
         )
     for key, gamma in (("gamma_u", g.gamma_u_eff), ("gamma_r", g.gamma_r_eff)):
         if not 0.0 < gamma < 1.0:

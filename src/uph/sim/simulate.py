@@ -18,6 +18,7 @@ from uph.params import NAMED_SETS, Params, load
 from uph.scenarios.registry import Scenario, get_scenario
 from uph.sim.loop import STATUS_NONFINITE, STATUS_OK, LogBuffers, run_loop
 from uph.sim.summary import ACC_NAMES, new_accumulators
+from uph.units import DEG
 
 MODELS = NAMED_SETS
 """Model ids: each names the parameter set that defines it."""
@@ -184,7 +185,7 @@ def _run(scenario: str | Scenario, controller: str | None, model: str | Params, 
     status, k, n = run_loop(*s.loop_args)
     if status != STATUS_OK:
         what = "non-finite state" if status == STATUS_NONFINITE else (
-            f"roll or pitch beyond {math.degrees(p.limits.tilt_max):g} deg")
+            f"roll or pitch beyond {p.limits.tilt_max / DEG:g} deg")
         state = dict(zip((*ETA_NAMES, *NU_NAMES, "delta"), map(float, s.x), strict=True))
         raise SimulationDiverged(
             f"{sc.id}/{s.controller}/{s.model}: {what} at t = {k * dt:.3f} s", time=k * dt,
