@@ -11,9 +11,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import uph.params
+from reference import newton_euler
 from uph.model import (
     derivative,
-    inertia_about_origin,
     kinematics,
     pitching_moment,
     rudder_rate,
@@ -45,13 +45,6 @@ def R(p, u: float) -> float:
     return surge_resistance(u, r.R_1, r.R_0, r.u_blend)
 
 
-def newton_euler(h, nu: np.ndarray) -> np.ndarray:
-    v, w = nu[:3], nu[3:]
-    r_g = np.array([h.x_g, h.y_g, h.z_g])
-    I_O = inertia_about_origin(h)
-    force = h.m * (np.cross(w, v) + np.cross(w, np.cross(w, r_g)))
-    moment = np.cross(w, I_O @ w) + h.m * np.cross(r_g, np.cross(w, v))
-    return np.concatenate([force, moment])
 
 
 def expected_tau(p, x: np.ndarray, thrust: float, disturbance: bool) -> np.ndarray:

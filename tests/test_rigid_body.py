@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import uph.params
+from reference import newton_euler
 from uph.model import coriolis_matrix, inertia_about_origin, mass_matrix
 from uph.model.rigid_body import coriolis_force, rigid_body_mass
 
@@ -62,14 +63,6 @@ velocity = st.lists(st.floats(-15.0, 15.0), min_size=3, max_size=3)
 body_rate = st.lists(st.floats(-3.0, 3.0), min_size=3, max_size=3)
 
 
-def newton_euler(h, nu: np.ndarray) -> np.ndarray:
-    """[m(w x v + w x (w x r_g)); w x (I_O w) + m r_g x (w x v)], the exact rigid-body terms."""
-    v, w = nu[:3], nu[3:]
-    r_g = np.array([h.x_g, h.y_g, h.z_g])
-    I_O = inertia_about_origin(h)
-    force = h.m * (np.cross(w, v) + np.cross(w, np.cross(w, r_g)))
-    moment = np.cross(w, I_O @ w) + h.m * np.cross(r_g, np.cross(w, v))
-    return np.concatenate([force, moment])
 
 
 # --------------------------------------------------------------------------- M_RB

@@ -242,6 +242,8 @@ def test_bad_step_size(dt):
 def test_largest_step_size_is_accepted():
     ds = uph.simulate("paper-step", controller="tsmc-2nd", dt=0.01, duration=1.0)
     assert ds.attrs["dt_s"] == 0.01
+    assert float(ds.time[-1]) == pytest.approx(1.0)
+    assert np.all(np.isfinite(ds.nu.values)) and float(ds.u[-1]) > 0.0
 
 
 @pytest.mark.parametrize(("kwargs", "needle"), [
