@@ -270,12 +270,18 @@ def _failed_table(failed: pd.DataFrame, study: Study) -> str:
 # ----------------------------------------------------------------------------- figures
 
 
-def _box_figure(ok: pd.DataFrame, controllers: Sequence[str]) -> Figure:
+def _metric_panels() -> tuple[Figure, list[tuple[Any, str, str]]]:
+    """A two-panel figure and (axes, column, label) for heading max |e| and ITAE."""
     fig = Figure(figsize=(10, 4))
     FigureCanvasAgg(fig)
     axes = fig.subplots(1, 2)
-    for ax, col, label in ((axes[0], MAX_ERR, "heading max |e| [deg]"),
-                           (axes[1], ITAE, "heading ITAE [s deg]")):
+    return fig, [(axes[0], MAX_ERR, "heading max |e| [deg]"),
+                 (axes[1], ITAE, "heading ITAE [s deg]")]
+
+
+def _box_figure(ok: pd.DataFrame, controllers: Sequence[str]) -> Figure:
+    fig, panels = _metric_panels()
+    for ax, col, label in panels:
         data = [ok.loc[ok["controller"] == c, col].dropna().to_numpy() for c in controllers]
         present = [(c, d) for c, d in zip(controllers, data, strict=True) if d.size]
         if present:
@@ -289,11 +295,8 @@ def _box_figure(ok: pd.DataFrame, controllers: Sequence[str]) -> Figure:
 
 
 def _cdf_figure(ok: pd.DataFrame, controllers: Sequence[str]) -> Figure:
-    fig = Figure(figsize=(10, 4))
-    FigureCanvasAgg(fig)
-    axes = fig.subplots(1, 2)
-    for ax, col, label in ((axes[0], MAX_ERR, "heading max |e| [deg]"),
-                           (axes[1], ITAE, "heading ITAE [s deg]")):
+    fig, panels = _metric_panels()
+    for ax, col, label in panels:
         allv = []
         for c in controllers:
             v = np.sort(ok.loc[ok["controller"] == c, col].dropna().to_numpy())
