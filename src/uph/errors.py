@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 
 class UphError(Exception):
     """Base class of every error uph raises on purpose."""
@@ -29,3 +31,24 @@ class SimulationDiverged(UphError, RuntimeError):
         super().__init__(message)
         self.time = time
         self.state = dict(state or {})
+
+
+def did_you_mean(name: str, choices: Iterable[object]) -> str:
+    """`` (did you mean 'x'?)`` for the closest of ``choices`` to ``name``, or ``""``.
+
+    Parameters
+    ----------
+    name : str
+        What was given.
+    choices : iterable of str
+        What is allowed.
+
+    Examples
+    --------
+    >>> did_you_mean("ptsmc-2n", ["tsmc-2nd", "ptsmc-2nd"])
+    " (did you mean 'ptsmc-2nd'?)"
+    """
+    import difflib
+
+    close = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""

@@ -1,27 +1,50 @@
-"""Sliding-mode autopilots of the paper (Sec. 3), pure and simulator-independent."""
+"""Controllers: the paper's sliding-mode autopilots (Sec. 3), the controller protocol every
+controller follows (built-in or a user's), and the registry of controller ids."""
 
-from uph.control.registry import (
-    CONTROLLERS,
-    PAPER_CONTROLLERS,
+from uph.control.protocol import (
+    KERNEL_SIGNATURE,
+    ActuatorLimits,
     Command,
-    Controller,
-    ControllerSpec,
+    CompiledController,
+    ControllerProtocol,
     Measurement,
     Reference,
+    limit_command,
+)
+from uph.control.registry import (
+    BUILTIN_SPECS,
+    CONTROLLERS,
+    PAPER_CONTROLLERS,
+    Controller,
+    ControllerEntry,
+    ControllerSpec,
+    build,
     controller_constants,
+    get_entry,
     get_spec,
     make,
+    register,
 )
 
 __all__ = [
+    "BUILTIN_SPECS",
     "CONTROLLERS",
+    "KERNEL_SIGNATURE",
     "PAPER_CONTROLLERS",
+    "ActuatorLimits",
     "Command",
+    "CompiledController",
     "Controller",
+    "ControllerEntry",
+    "ControllerProtocol",
     "ControllerSpec",
     "Measurement",
     "Reference",
+    "build",
     "controller_constants",
+    "get_entry",
     "get_spec",
+    "limit_command",
     "make",
+    "register",
 ]

@@ -3,13 +3,23 @@
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from uph.control import autopilot
 from uph.control.autopilot import ControllerConstants
-from uph.errors import ParameterError
+from uph.control.protocol import (
+    ActuatorLimits,
+    Command,
+    Measurement,
+    Reference,
+    limit_command,
+)
+from uph.errors import ParameterError, did_you_mean
 from uph.model.plant import total_mass_matrix
 from uph.params.sets import Params
 
@@ -27,7 +37,7 @@ class ControllerSpec:
     description: str
 
 
-CONTROLLERS: dict[str, ControllerSpec] = {
+BUILTIN_SPECS: dict[str, ControllerSpec] = {
     s.id: s
     for s in (
         ControllerSpec("tsmc-1st", "TSMC_1st", False, 1, False, False,
@@ -44,7 +54,7 @@ CONTROLLERS: dict[str, ControllerSpec] = {
                        "scripted thrust and rudder commands (straight runs, turning circles)"),
     )
 }
-"""Registered controllers. The four paper ids are a public contract."""
+"""The built-in autopilots of :mod:`uph.control.autopilot` (the compiled fast path)."""
 
 PAPER_CONTROLLERS = ("tsmc-1st", "tsmc-2nd", "ptsmc-2nd", "pptsmc-2nd")
 
@@ -87,53 +97,22 @@ def controller_constants(controller_id: str, p: Params,
 
 
 def get_spec(controller_id: str) -> ControllerSpec:
-    """The spec of a registered id, or a ParameterError listing the allowed ids."""
+    """The spec of a built-in autopilot id, or a ParameterError listing the allowed ids.
+
+    Parameters
+    ----------
+    controller_id : str
+    """
     try:
-        return CONTROLLERS[controller_id]
+        return BUILTIN_SPECS[controller_id]
     except KeyError:
+        if controller_id in CONTROLLERS:
+            raise ParameterError(f"controller '{controller_id}' is not a built-in autopilot "
+                                 "(build it with uph.control.build)") from None
         raise ParameterError(
-            f"controller '{controller_id}' unknown (allowed: {', '.join(CONTROLLERS)})"
+            f"controller '{controller_id}' unknown{did_you_mean(controller_id, CONTROLLERS)}"
+            f" (allowed: {', '.join(CONTROLLERS)})"
         ) from None
-
-
-@dataclass(frozen=True)
-class Measurement:
-    """What the boat's sensors report at time t (SI)."""
-
-    t: float
-    eta: np.ndarray
-    nu: np.ndarray
-    delta: float
-
-    def to_array(self) -> np.ndarray:
-        """The (14,) array the compiled step reads."""
-        return np.concatenate(([self.t], np.asarray(self.eta, float), np.asarray(self.nu, float),
-                               [self.delta]))
-
-
-@dataclass(frozen=True)
-class Reference:
-    """Commanded surge speed and heading, with the derivatives the laws use (SI)."""
-
-    u_d: float
-    psi_d: float
-    u_d_dot: float = 0.0
-    psi_d_dot: float = 0.0
-    psi_d_ddot: float = 0.0
-    psi_d_dddot: float = 0.0
-
-    def to_array(self) -> np.ndarray:
-        """The (6,) array the compiled step reads."""
-        return np.array([self.u_d, self.u_d_dot, self.psi_d, self.psi_d_dot, self.psi_d_ddot,
-                         self.psi_d_dddot])
-
-
-@dataclass(frozen=True)
-class Command:
-    """Thrust [N] and rudder-angle command [rad]."""
-
-    thrust: float
-    rudder: float
 
 
 @dataclass(frozen=True)
@@ -154,6 +133,9 @@ class Controller:
 
     id: str
     constants: ControllerConstants = field(repr=False)
+    limits: ActuatorLimits = field(repr=False, default=ActuatorLimits(0.0, math.inf, math.pi))
+    rate_hz: float | None = None
+    diag_names: tuple[str, ...] = autopilot.DIAG_NAMES
 
     def initial_state(self) -> np.ndarray:
         """A fresh controller state (N_STATE,)."""
@@ -171,7 +153,7 @@ class Controller:
         diag = np.zeros(autopilot.N_DIAG)
         autopilot.step(self.constants, np.asarray(state, float), np.asarray(meas, float),
                        np.asarray(ref, float), cmd, new_state, diag)
-        return (Command(float(cmd[0]), float(cmd[1])), new_state,
+        return (limit_command(Command(float(cmd[0]), float(cmd[1])), self.limits), new_state,
                 dict(zip(autopilot.DIAG_NAMES, map(float, diag), strict=True)))
 
 
@@ -187,4 +169,162 @@ def make(controller_id: str, p: Params,
     schedule : (times, thrust, rudder), optional
         Piecewise-constant commands for ``open-loop`` [s, N, rad].
     """
-    return Controller(controller_id, controller_constants(controller_id, p, schedule))
+    return Controller(controller_id, controller_constants(controller_id, p, schedule),
+                      ActuatorLimits.of(p))
+
+
+@dataclass(frozen=True)
+class ControllerEntry:
+    """A registered controller id: how to build it from the nominal parameters.
+
+    Parameters
+    ----------
+    id : str
+    factory : callable
+        ``factory(p)`` -> a controller object (the protocol of :mod:`uph.control.protocol`)
+        built from the nominal parameter set ``p`` the controller is designed for.
+    paper_name : str
+        Name in the paper or the literature (for tables and legends).
+    description : str
+        One line for ``uph list``.
+    builtin : bool
+        Whether it is one of the compiled autopilots of :mod:`uph.control.autopilot`.
+    """
+
+    id: str
+    factory: Callable[[Params], Any] = field(repr=False)
+    paper_name: str = ""
+    description: str = ""
+    builtin: bool = False
+
+
+def _builtin_factory(controller_id: str) -> Callable[[Params], Any]:
+    def factory(p: Params) -> Controller:
+        return make(controller_id, p)
+
+    return factory
+
+
+CONTROLLERS: dict[str, ControllerEntry] = {
+    s.id: ControllerEntry(s.id, _builtin_factory(s.id), s.paper_name, s.description, True)
+    for s in BUILTIN_SPECS.values()
+}
+"""Registered controller ids. The four paper ids are a public contract; baselines and user
+controllers join through :func:`register`."""
+
+
+def register(controller_id: str, factory: Callable[[Params], Any], *, paper_name: str = "",
+             description: str = "") -> None:
+    """Register a controller id, so it runs wherever a built-in id runs.
+
+    Parameters
+    ----------
+    controller_id : str
+        New id (lower case, no colon: a colon names ``package.module:attr``).
+    factory : callable
+        ``factory(p)`` -> controller, from the nominal parameter set ``p``.
+    paper_name : str
+        Name for tables and legends (the id if empty).
+    description : str
+        One line for ``uph list``.
+
+    Raises
+    ------
+    ParameterError
+        The id is taken or malformed.
+    """
+    if not controller_id or ":" in controller_id or controller_id != controller_id.strip():
+        raise ParameterError(f"controller id '{controller_id}': expected a name without ':'")
+    if controller_id in CONTROLLERS:
+        raise ParameterError(f"controller id '{controller_id}' is already registered")
+    if not callable(factory):
+        raise ParameterError(f"controller '{controller_id}': factory is not callable")
+    CONTROLLERS[controller_id] = ControllerEntry(controller_id, factory,
+                                                 paper_name or controller_id, description)
+
+
+def get_entry(controller_id: str) -> ControllerEntry:
+    """The registered entry of an id, or a ParameterError naming the allowed ids.
+
+    Parameters
+    ----------
+    controller_id : str
+    """
+    try:
+        return CONTROLLERS[controller_id]
+    except KeyError:
+        raise ParameterError(
+            f"controller '{controller_id}' unknown{did_you_mean(controller_id, CONTROLLERS)}"
+            f" (allowed: {', '.join(CONTROLLERS)}, or package.module:attr)"
+        ) from None
+
+
+def load_attr(path: str) -> Any:
+    """The object named by ``package.module:attr`` (attr may be dotted).
+
+    Parameters
+    ----------
+    path : str
+
+    Raises
+    ------
+    ParameterError
+        One line naming the path and what went wrong.
+    """
+    import importlib
+
+    module_name, sep, attr = path.partition(":")
+    if not sep or not module_name or not attr:
+        raise ParameterError(f"controller '{path}': expected package.module:attr")
+    try:
+        obj: Any = importlib.import_module(module_name)
+    except Exception as exc:  # any import failure of user code is bad input
+        raise ParameterError(f"controller '{path}': cannot import '{module_name}' "
+                             f"({type(exc).__name__}: {exc})") from None
+    for part in attr.split("."):
+        try:
+            obj = getattr(obj, part)
+        except AttributeError:
+            raise ParameterError(f"controller '{path}': module '{module_name}' has no "
+                                 f"attribute '{attr}'") from None
+    return obj
+
+
+def build(controller: Any, p: Params) -> Any:
+    """The controller object that ``controller`` names, built from nominal parameters ``p``.
+
+    Parameters
+    ----------
+    controller : str or object
+        A registered id, ``"package.module:attr"`` (an object with the protocol, or a callable
+        taking ``Params`` and returning one), or a controller object (returned as it is).
+    p : Params
+        The nominal parameter set the controller is designed from (not the simulated boat).
+
+    Raises
+    ------
+    ParameterError
+        Unknown id, import failure, missing attribute, or an object without the protocol.
+    """
+    from uph.control.protocol import is_controller
+
+    label = controller if isinstance(controller, str) else type(controller).__name__
+    if isinstance(controller, str):
+        if ":" in controller:
+            obj = load_attr(controller)
+        else:
+            return get_entry(controller).factory(p)
+    else:
+        obj = controller
+    if not is_controller(obj) and callable(obj):
+        try:
+            obj = obj(p)
+        except ParameterError:
+            raise
+        except Exception as exc:
+            raise ParameterError(f"controller '{label}': building it from the nominal "
+                                 f"parameters raised {type(exc).__name__}: {exc}") from None
+    if not is_controller(obj):
+        raise ParameterError(f"controller '{label}': {type(obj).__name__} has no "
+                             "initial_state() and step(state, measurement, reference)")
+    return obj
