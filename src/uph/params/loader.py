@@ -231,3 +231,39 @@ def _cross_checks(p: Params) -> None:
             )
     if not p.thrust.min < p.thrust.max:
         raise ParameterError(f"thrust.min = {p.thrust.min:g} N: must be below thrust.max")
+    _environment_checks(p)
+
+
+MIN_WAVE_COMPONENTS = 24
+"""Fewest wave components allowed once ``environment.wave_Hs > 0`` (research brief
+environment.md Sec. 1: below about 24 the realised Hs scatters by several per cent)."""
+
+
+def _environment_checks(p: Params) -> None:
+    """Cross-checks of ``[environment]`` and ``[sensors]`` (issue 12).
+
+    Integer-valued keys (``wave_components``, both ``seed``) must hold whole numbers; with waves
+    on (``wave_Hs > 0``) the peak period must be positive and there must be at least
+    :data:`MIN_WAVE_COMPONENTS` components. Ranges are in :data:`uph.params.schema.SCHEMA`.
+    """
+    env = p.environment
+    integer_keys = (("environment.wave_components", env.wave_components),
+                    ("environment.seed", env.seed), ("sensors.seed", p.sensors.seed))
+    for key, value in integer_keys:
+        if not float(value).is_integer():
+            section, _, name = key.partition(".")
+            spec = SCHEMA[section][name]
+            raise ParameterError(
+                f"{key} = {value:g}: expected an integer in {spec.range_text('1', 1.0)}"
+            )
+    if env.wave_Hs > 0.0:
+        if not env.wave_Tp > 0.0:
+            raise ParameterError(
+                f"environment.wave_Tp = {env.wave_Tp:g}: allowed range (0, 30] s "
+                "when environment.wave_Hs > 0"
+            )
+        if env.wave_components < MIN_WAVE_COMPONENTS:
+            raise ParameterError(
+                f"environment.wave_components = {env.wave_components:g}: allowed range "
+                f"[{MIN_WAVE_COMPONENTS}, 1024] when environment.wave_Hs > 0"
+            )

@@ -169,6 +169,40 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "tilt_max": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
                          doc="|roll| or |pitch| beyond this is divergence"),
     },
+    # The sea and the sensors (issue 12). Directions: the way the wave, current or wind GOES TO,
+    # compass angle clockwise from north (NED x); 0 = towards north, 90 deg = towards east.
+    # Integer-valued keys (wave_components, seed) are checked by the loader (_environment_checks).
+    "environment": {
+        "wave_Hs": Spec("m", **NONNEG, hi=20.0,
+                        doc="significant wave height Hs = 4 sqrt(m0); 0 = no waves"),
+        "wave_Tp": Spec("s", **NONNEG, hi=30.0,
+                        doc="peak period 2 pi / omega_0; > 0 when wave_Hs > 0"),
+        "wave_gamma": Spec("1", lo=1.0, hi=7.0,
+                           doc="JONSWAP peak enhancement; 1 = Pierson-Moskowitz"),
+        "wave_dir": Spec("rad", lo=-2 * math.pi, hi=2 * math.pi,
+                         doc="direction the waves travel to, clockwise from north"),
+        "wave_components": Spec("1", lo=0.0, hi=1024.0,
+                                doc="number of frequency components (integer, >= 24 with waves)"),
+        "current_speed": Spec("m/s", **NONNEG, hi=20.0, doc="uniform current speed; 0 = none"),
+        "current_dir": Spec("rad", lo=-2 * math.pi, hi=2 * math.pi,
+                            doc="direction the current sets to, clockwise from north"),
+        "wind_speed": Spec("m/s", **NONNEG, hi=60.0, doc="mean wind speed at the boat; 0 = none"),
+        "wind_dir": Spec("rad", lo=-2 * math.pi, hi=2 * math.pi,
+                         doc="direction the wind blows to, clockwise from north"),
+        "gust": Spec("1", lo=0.0, hi=0.5,
+                     doc="gust intensity: RMS gust / wind_speed (Harris shape); 0 = steady"),
+        "seed": Spec("1", lo=0.0, hi=1e9, doc="seed of the wave phases and gusts (integer)"),
+    },
+    "sensors": {
+        "heading_noise": Spec("rad", **NONNEG, hi=math.pi,
+                              doc="RMS white noise on measured heading"),
+        "yaw_rate_noise": Spec("rad/s", **NONNEG, hi=10.0,
+                               doc="RMS white noise on measured yaw rate"),
+        "speed_noise": Spec("m/s", **NONNEG, hi=10.0, doc="RMS white noise on measured speed"),
+        "heading_bias": Spec("rad", lo=-math.pi, hi=math.pi,
+                             doc="constant bias of measured heading"),
+        "seed": Spec("1", lo=0.0, hi=1e9, doc="seed of the sensor noise (integer)"),
+    },
 }
 
 CHOICES: dict[str, dict[str, tuple[str, ...]]] = {

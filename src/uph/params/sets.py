@@ -166,6 +166,40 @@ class Limits:
     tilt_max: float
 
 
+@dataclass(frozen=True)
+class Environment:
+    """The sea and the air (issue 12): waves, current, wind, gusts; all off by default.
+
+    Directions are the way the wave, current or wind goes to, compass angle clockwise from
+    north (NED x). ``wave_components`` and ``seed`` hold integers (stored as floats, checked
+    by the loader). ``wave_gamma`` 3.3 and ``wave_components`` 32 are inert while
+    ``wave_Hs`` is 0.
+    """
+
+    wave_Hs: float = 0.0
+    wave_Tp: float = 0.0
+    wave_gamma: float = 3.3
+    wave_dir: float = 0.0
+    wave_components: float = 32.0
+    current_speed: float = 0.0
+    current_dir: float = 0.0
+    wind_speed: float = 0.0
+    wind_dir: float = 0.0
+    gust: float = 0.0
+    seed: float = 0.0
+
+
+@dataclass(frozen=True)
+class Sensors:
+    """What the controller's sensors add to the true state (issue 12); all zero by default."""
+
+    heading_noise: float = 0.0
+    yaw_rate_noise: float = 0.0
+    speed_noise: float = 0.0
+    heading_bias: float = 0.0
+    seed: float = 0.0
+
+
 SECTIONS: dict[str, type] = {
     "hull": Hull,
     "planing": Planing,
@@ -178,6 +212,8 @@ SECTIONS: dict[str, type] = {
     "disturbance": Disturbance,
     "controller": ControllerGains,
     "limits": Limits,
+    "environment": Environment,
+    "sensors": Sensors,
 }
 
 
@@ -209,6 +245,8 @@ class Params:
     disturbance: Disturbance
     controller: ControllerGains
     limits: Limits
+    environment: Environment = field(default_factory=Environment)
+    sensors: Sensors = field(default_factory=Sensors)
     entries: dict[str, Entry] = field(default_factory=dict, compare=False, repr=False)
 
     def get(self, key: str) -> float | str:
