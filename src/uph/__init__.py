@@ -9,7 +9,7 @@ True
 
 __version__ = "0.1.0"
 
-from uph import control, errors, model, params, scenarios, sim, units  # noqa: E402
+from uph import control, environment, errors, model, params, scenarios, sim, units  # noqa: E402
 from uph.sim import simulate  # noqa: E402
 
 __all__ = ["__version__", "control", "errors", "model", "params", "scenarios", "sim",
