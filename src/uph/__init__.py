@@ -13,4 +13,4 @@ from uph import control, environment, errors, model, params, scenarios, sim, uni
 from uph.sim import simulate  # noqa: E402
 
 __all__ = ["__version__", "control", "errors", "model", "params", "scenarios", "sim",
-           "simulate", "units"]
+           "environment", "simulate", "units"]
