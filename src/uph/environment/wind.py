@@ -186,9 +186,9 @@ def gust_spectrum(f: np.ndarray | float, V: float, intensity: float) -> np.ndarr
     """Target one-sided gust spectrum S(f) [m^2/s^2/Hz] over :data:`GUST_BAND_HZ`: the Harris
     shape scaled so that its integral over the band is (intensity V)^2 (zero outside)."""
     f = np.asarray(f, dtype=float)
-    edges = np.asarray(GUST_BAND_HZ, dtype=float)
-    total = bin_integrals(lambda x: harris_shape(x, V), np.geomspace(*edges, 65)).sum()
-    inside = (f >= edges[0]) & (f <= edges[1])
+    lo, hi = GUST_BAND_HZ
+    total = bin_integrals(lambda x: harris_shape(x, V), np.geomspace(lo, hi, 65)).sum()
+    inside = (f >= lo) & (f <= hi)
     return np.asarray(np.where(inside, (intensity * V) ** 2 * harris_shape(f, V) / total, 0.0))
 
 
