@@ -228,6 +228,17 @@ def test_current_sets_to_its_direction() -> None:
     assert env.ground_velocity(1.0, 2.0, vn, ve) == (1.0, 2.5)
 
 
+def test_waves_drift_with_the_current() -> None:
+    # Galilean invariance: seen from a point drifting with the current, the sea is the calm one
+    t = np.linspace(0.0, 40.0, 401)
+    flowing = sea(seed=6, current_speed=0.7, current_dir=-120.0)
+    vn, ve = env.current_ned(flowing)
+    drifting = env.wave_kinematics(flowing, t, 2.0 + vn * t, -1.0 + ve * t)
+    np.testing.assert_allclose(drifting, env.wave_kinematics(sea(seed=6), t, 2.0, -1.0),
+                               rtol=0, atol=1e-12)
+    assert not np.allclose(env.wave_elevation(flowing, t), env.wave_elevation(sea(seed=6), t))
+
+
 # --------------------------------------------------------------------------------------- wind
 
 BOAT = wind.SMALL_OPEN_BOAT
@@ -396,11 +407,11 @@ def test_perfect_sensors_return_the_true_state_exactly() -> None:
 
 
 def test_counter_hash_is_the_same_compiled_and_in_python() -> None:
+    normal = getattr(sensors.standard_normal, "py_func", sensors.standard_normal)
+    bits = getattr(sensors.counter_bits, "py_func", sensors.counter_bits)
     for tick in (0, 1, 12345, 2**33 + 7):
-        compiled = sensors.standard_normal(9, 2, tick)
-        assert sensors.standard_normal.py_func(9, 2, tick) == compiled
-        bits = sensors.counter_bits.py_func(9, 2, 2 * tick)
-        assert bits == sensors.counter_bits(9, 2, 2 * tick)
+        assert normal(9, 2, tick) == sensors.standard_normal(9, 2, tick)
+        assert bits(9, 2, 2 * tick) == sensors.counter_bits(9, 2, 2 * tick)
 
 
 # ------------------------------------------------------------------------- parameter checks

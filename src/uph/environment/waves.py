@@ -32,6 +32,7 @@ import math
 
 import numpy as np
 
+from uph.environment.current import current_ned
 from uph.jit import kernel
 from uph.params.sets import Params
 
@@ -204,6 +205,22 @@ def phasor_reset(table: np.ndarray, P: np.ndarray, j: int, t: float, x: float,
         P[j, i, 1] = a * math.sin(th)
 
 
+_C2, _C4, _C6, _C8 = 1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0
+_S3, _S5, _S7, _S9 = 1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0
+
+
+@kernel
+def _cos_sin(d: float) -> tuple[float, float]:
+    """cos d and sin d: Taylor series through d^8 and d^9 (nested, multiplications only) for
+    |d| <= SERIES_LIMIT (error < 3e-13), math.cos/sin beyond."""
+    if abs(d) <= SERIES_LIMIT:
+        d2 = d * d
+        c = 1.0 - d2 * _C2 * (1.0 - d2 * _C4 * (1.0 - d2 * _C6 * (1.0 - d2 * _C8)))
+        s = d * (1.0 - d2 * _S3 * (1.0 - d2 * _S5 * (1.0 - d2 * _S7 * (1.0 - d2 * _S9))))
+        return c, s
+    return math.cos(d), math.sin(d)
+
+
 @kernel
 def phasor_step(table: np.ndarray, P: np.ndarray, j: int, h: float, dx: float,
                 dy: float) -> None:
@@ -215,13 +232,7 @@ def phasor_step(table: np.ndarray, P: np.ndarray, j: int, h: float, dx: float,
     """
     for i in range(table.shape[0]):
         d = table[i, OMEGA] * h - table[i, K] * (dx * table[i, COS_MU] + dy * table[i, SIN_MU])
-        if abs(d) <= SERIES_LIMIT:
-            d2 = d * d
-            c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)))
-            s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
-        else:
-            c = math.cos(d)
-            s = math.sin(d)
+        c, s = _cos_sin(d)
         re = P[j, i, 0]
         im = P[j, i, 1]
         P[j, i, 0] = re * c - im * s
@@ -277,7 +288,8 @@ def phasor_sample(table: np.ndarray, P: np.ndarray, j: int, vx: float, vy: float
 
 def wave_elevation(p: Params, t, x: float = 0.0, y: float = 0.0) -> np.ndarray:  # type: ignore[no-untyped-def]
     """Wave elevation zeta [m] (positive up) at the fixed earth point (x north, y east) [m]
-    for an array of times t [s], from the sea state of ``p.environment`` (zeros when calm).
+    for an array of times t [s], from the sea state of ``p.environment`` (zeros when calm;
+    with a current the waves drift with it, see :func:`wave_kinematics`).
 
     >>> import uph
     >>> p = uph.params.load("paper", {"environment.wave_Hs": 0.1, "environment.wave_Tp": 2.0})
@@ -288,12 +300,22 @@ def wave_elevation(p: Params, t, x: float = 0.0, y: float = 0.0) -> np.ndarray: 
 
 
 def wave_kinematics(p: Params, t, x=0.0, y=0.0) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """(zeta, zeta_t, u_N, u_E) at times t along positions (x, y) (broadcast to t's shape):
-    an array of shape t.shape + (4,), by the direct sum (:func:`wave_sum`)."""
+    """(zeta, zeta_t, u_N, u_E) at times t along earth-fixed positions (x, y) (broadcast to
+    t's shape): an array of shape t.shape + (4,), by the direct sum (:func:`wave_sum`).
+
+    The waves drift with the current (they are defined in the water): the sum is taken at
+    the water-relative position (x - v_N t, y - v_E t), so a current changes nothing but a
+    Galilean shift (brief Sec. 2). u_N, u_E are the orbital velocities, relative to the
+    current; zeta_t is d zeta/dt at a point moving with the current.
+    """
     tt = np.asarray(t, dtype=float)
     flat = np.ascontiguousarray(tt.reshape(-1))
-    xs = np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), tt.shape).reshape(-1))
-    ys = np.ascontiguousarray(np.broadcast_to(np.asarray(y, dtype=float), tt.shape).reshape(-1))
+    vn, ve = current_ned(p)
+    xs = np.broadcast_to(np.asarray(x, dtype=float), tt.shape).reshape(-1)
+    ys = np.broadcast_to(np.asarray(y, dtype=float), tt.shape).reshape(-1)
+    if vn != 0.0 or ve != 0.0:
+        xs, ys = xs - vn * flat, ys - ve * flat
+    xs, ys = np.ascontiguousarray(xs), np.ascontiguousarray(ys)
     out = np.empty((flat.size, 4))
     wave_series(wave_components(p), flat, xs, ys, out)
     return out.reshape(tt.shape + (4,))
