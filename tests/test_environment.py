@@ -192,6 +192,23 @@ def test_phasor_rates_are_the_derivatives_along_the_path() -> None:
     assert abs(out[0] + tau * out[4] - mid[0]) <= bound * (1 + 1e-9)
 
 
+@settings(max_examples=25, deadline=None)
+@given(steps=st.lists(st.tuples(st.floats(0.0, 0.02), st.floats(-0.2, 0.2),
+                                st.floats(-0.2, 0.2)), min_size=1, max_size=40))
+def test_phasor_steps_land_on_the_exact_phase_whatever_the_path(
+        steps: list[tuple[float, float, float]]) -> None:
+    table = env.wave_components(sea(wave_dir=70 * DEG, seed=9))
+    P = np.zeros((1, table.shape[0], 2))
+    env.phasor_reset(table, P, 0, 1.0, 2.0, 3.0)
+    t, x, y = 1.0, 2.0, 3.0
+    for h, dx, dy in steps:
+        env.phasor_step(table, P, 0, h, dx, dy)
+        t, x, y = t + h, x + dx, y + dy
+    Q = np.zeros_like(P)
+    env.phasor_reset(table, Q, 0, t, x, y)
+    np.testing.assert_allclose(P, Q, rtol=0, atol=1e-12)
+
+
 def test_phasor_step_beyond_the_series_limit_is_exact() -> None:
     table = env.wave_components(sea())
     P = np.zeros((1, table.shape[0], 2))
