@@ -67,7 +67,7 @@ def jonswap(omega: np.ndarray | float, Hs: float, Tp: float, gamma: float) -> np
     gamma^exp(-(omega - omega_0)^2 / (2 sigma^2 omega_0^2)), sigma = 0.07 for omega <= omega_0,
     0.09 above, omega_0 = 2 pi / Tp (Fossen 2021, ch. 10; MSS ``waveSpectrum.m``, case 7).
     gamma = 1 is Pierson-Moskowitz (then m0 = Hs^2/16 exactly); for gamma > 1 the factor
-    1 - 0.287 ln gamma keeps m0 within about 1 % of Hs^2/16.
+    1 - 0.287 ln gamma keeps m0 within 2 % of Hs^2/16 (0.2 % at 3.3).
 
     Parameters
     ----------
