@@ -468,3 +468,19 @@ def test_environment_defaults_are_all_off() -> None:
     p = uph.params.load("physical", {"environment.wave_dir": 180.0, "sensors.heading_bias": 1.0})
     assert p.environment.wave_dir == pytest.approx(math.pi)
     assert p.sensors.heading_bias == pytest.approx(DEG)
+
+
+def test_a_complete_file_from_before_the_environment_loads_calm(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    # a standalone parameter file without [environment] / [sensors] (no base) still loads
+    import tomllib
+    from importlib import resources
+
+    text = (resources.files("uph.params") / "data" / "paper.toml").read_text(encoding="utf-8")
+    old = text.split("\n[environment]")[0]
+    assert "[environment]" not in old and "[sensors]" not in old
+    assert "environment" in tomllib.loads(text) and "environment" not in tomllib.loads(old)
+    path = tmp_path / "old.toml"
+    path.write_text(old, encoding="utf-8")
+    p = uph.params.load(path)
+    assert p.environment == uph.params.load("paper").environment
+    assert p.sensors == uph.params.load("paper").sensors

@@ -13,7 +13,7 @@ import numpy as np
 
 from uph.errors import ParameterError
 from uph.params.schema import CHOICES, SCHEMA, all_keys
-from uph.params.sets import SECTIONS, Entry, Params
+from uph.params.sets import SECTIONS, Entry, Environment, Params, Sensors
 from uph.units import DEG, TO_SI
 
 NAMED_SETS = ("paper", "physical")
@@ -122,11 +122,23 @@ def _read_entries(name_or_path: str | Path, depth: int) -> tuple[dict[str, Entry
             changed.add(dotted)
     if base_entries:
         _alpha_1_follows(entries, changed)
+    _environment_defaults(entries)
     missing = [k for k in all_keys() if k not in entries]
     if missing:
         raise ParameterError(f"{name}: missing parameter '{missing[0]}'")
     default_name = Path(name).stem if name.endswith(".toml") else name
     return entries, str(meta.get("name", default_name))
+
+
+def _environment_defaults(entries: dict[str, Entry]) -> None:
+    """Fill absent ``[environment]`` and ``[sensors]`` keys with their off defaults, so a
+    complete parameter file written before issue 12 (no ``base``) still loads, calm."""
+    for section, defaults in (("environment", Environment()), ("sensors", Sensors())):
+        for name, value in dataclasses.asdict(defaults).items():
+            key = f"{section}.{name}"
+            if key not in entries:
+                entries[key] = Entry(float(value), SCHEMA[section][name].si,
+                                     "default: source off (issue 12)")
 
 
 def _read_text(name_or_path: str | Path) -> tuple[str, str]:
