@@ -245,13 +245,33 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
-        """Start an episode from the scenario's initial state (boat redrawn if randomized)."""
+        """Start an episode (the boat redrawn if randomized).
+
+        Parameters
+        ----------
+        seed : int, optional
+            Seeds the generator the randomized parameters are drawn from.
+        options : dict, optional
+            ``{"state": x0}``: start from plant state x0 (13,) instead of the scenario's
+            (at rest but for u = the scenario's u0).
+        """
         super().reset(seed=seed)
+        x0 = None
+        for key, value in (options or {}).items():
+            if key != "state":
+                raise ParameterError(f"{self.env_id}: reset option '{key}' unknown "
+                                     "(allowed: state)")
+            x0 = np.asarray(value, dtype=float)
+            if x0.shape != (N_STATE,) or not np.all(np.isfinite(x0)):
+                raise ParameterError(f"{self.env_id}: reset option state: expected "
+                                     f"{N_STATE} finite numbers (eta, nu, delta)")
         if self._vary:
             values = {key: dist.draw(self.np_random) for key, dist in self._vary}
             self._constants(self.base_params.replace(values))
         self._x[:] = 0.0
         self._x[6] = self.scenario.u0
+        if x0 is not None:
+            self._x[:] = x0
         autopilot.initial_state(self._cstate)
         self._k = 0
         self._n = 0

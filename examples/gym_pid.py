@@ -1,0 +1,56 @@
+"""Drive ``uph/HeadingControl-v0`` with a PID heading policy and print the episode's ITAE.
+
+    pip install "uph[gym]"
+    python examples/gym_pid.py
+
+The policy sees only the observation vector (heading error e and its rate e', both SI) and
+commands the rudder; the environment's surge law holds 15 kn. The gains are for the
+``paper`` model, whose yaw responds strongly to the thrust-vectored rudder: a few
+milliradians of rudder per radian of error.
+"""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+
+import uph.envs  # noqa: F401  (registers the uph environments)
+from uph.units import DEG
+
+KP, KI, KD = 0.01, 0.001, 0.01
+"""Rudder [rad] per rad of error, per rad s of its integral, per rad/s of its rate."""
+I_BAND = 2.0 * DEG
+"""Anti-windup: the integral runs only while |e| is below this [rad]."""
+
+
+def main(duration: float = 30.0, seed: int = 0) -> dict[str, float]:
+    """Run one episode of ``paper-step``; return its ITAE [deg s], return and max |e| [deg]."""
+    env = gymnasium.make("uph/HeadingControl-v0", scenario="paper-step", model="paper",
+                         duration=duration)
+    obs, _ = env.reset(seed=seed)
+    h = 1.0 / env.unwrapped.control_rate_hz
+    delta_max = env.unwrapped.params.rudder.delta_max
+    integral = itae = ret = max_e = t = 0.0
+    done = False
+    while not done:
+        e, de = float(obs[0]), float(obs[1])
+        if abs(e) < I_BAND:
+            integral += e * h
+        rudder = KP * e + KI * integral + KD * de
+        action = np.array([np.clip(rudder / delta_max, -1.0, 1.0)], dtype=np.float32)
+        obs, reward, terminated, truncated, _ = env.step(action)
+        done = terminated or truncated
+        t += h
+        itae += t * abs(float(obs[0])) * h  # rectangle rule at the agent's rate
+        max_e = max(max_e, abs(float(obs[0])))
+        ret += reward
+    env.close()
+    result = {"itae_deg_s": itae / DEG, "return": ret, "max_abs_error_deg": max_e / DEG,
+              "diverged": float(terminated)}
+    print(f"PID on uph/HeadingControl-v0 (paper-step, {duration:g} s): "
+          f"ITAE = {result['itae_deg_s']:.2f} deg s, return = {ret:.3f}")
+    return result
+
+
+if __name__ == "__main__":
+    main()
