@@ -30,7 +30,9 @@ HORIZON_KEYS = {"duration_s", "steps", "loop_s", "steps_per_s", "ns_per_step"}
 BATCH_KEYS = {"runs", "workers", "wall_s", "s_per_run", "steps_per_s"}
 TARGET_KEYS = {"id", "description", "unit", "relation", "limit", "measured", "met"}
 TOP_KEYS = {"schema_version", "uph_version", "quick", *SECTION_KEYS, "closed_loop", "horizons",
-            "batch", "reproduce", "targets", "all_targets_met"}
+            "batch", "reproduce", "targets", "all_targets_met", "gym"}
+GYM_KEYS = {"env_id", "control_rate_hz", "rk4_steps_per_env_step", "episode_s", "env_steps",
+            "seconds", "env_steps_per_s"}
 
 
 @pytest.fixture(scope="module")
@@ -120,3 +122,11 @@ def test_table_names_every_section_and_target(results):
     for word in ("closed loop", "plain Python", "horizons", "first call", "memory",
                  "parallel", "batch", *bench.CONTROLLERS, *(t.id for t in bench.TARGETS)):
         assert word in table
+
+
+def test_gym_section(results):
+    pytest.importorskip("gymnasium")
+    gym = results["gym"]
+    assert set(gym) == GYM_KEYS and gym["rk4_steps_per_env_step"] == 20
+    assert gym["env_steps"] == round(bench.QUICK.duration_s * gym["control_rate_hz"])
+    assert _positive(gym["env_steps_per_s"])

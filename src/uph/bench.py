@@ -14,7 +14,10 @@ Each measurement is the median of several repetitions after a warm-up:
   per simulated second, and the numba allocations per step (none);
 - horizons: 30 s, 300 s and 3000 s, to show the cost per step does not grow with time;
 - parallel: many runs on a thread pool (``run_loop`` releases the GIL) with 1 worker and with
-  one per core, the aggregate steps per second and the scaling; and batches of growing size.
+  one per core, the aggregate steps per second and the scaling; and batches of growing size;
+- gym: ``env.step`` calls per second of ``uph/HeadingControl-v0`` made by ``gymnasium.make``
+  (wrappers included) at 50 Hz, each integrating 20 RK4 steps of the compiled plant, over one
+  episode of the benchmark scenario (``null`` without Gymnasium installed).
 
 The targets are checked here and only here (never in the unit tests); ``cli_main`` returns 1
 when one is missed in a full run. ``quick=True`` shortens every horizon for a smoke test and
@@ -80,6 +83,8 @@ TARGETS = (
            "<=", 120.0),
     Target("reproduce_warm_s", "`uph reproduce` with a warm numba cache (issue 4)", "s",
            "<=", 30.0),
+    Target("gym_env_steps_per_s", "uph/HeadingControl-v0 env.step calls/s at 50 Hz (issue 11)",
+           "steps/s", ">=", 20_000.0),
 )
 
 
@@ -378,6 +383,44 @@ def reproduce_times(quick: bool) -> dict[str, float | None]:
     return out
 
 
+GYM_ENV = "uph/HeadingControl-v0"
+GYM_RATE_HZ = 50.0
+
+
+def time_gym_episode(duration: float) -> tuple[int, float]:
+    """(env steps, seconds) of one episode of :data:`GYM_ENV` with a constant action."""
+    import gymnasium
+    import numpy as np
+
+    import uph.envs  # noqa: F401  (registers the environments)
+
+    env = gymnasium.make(GYM_ENV, scenario=SCENARIO, model=MODEL, dt=DT_S,
+                         control_rate_hz=GYM_RATE_HZ, duration=duration)
+    env.reset(seed=0)
+    action = np.zeros(env.action_space.shape, dtype=np.float32)
+    n, done = 0, False
+    t0 = time.perf_counter()
+    while not done:
+        _, _, terminated, truncated, _ = env.step(action)
+        n += 1
+        done = terminated or truncated
+    return n, time.perf_counter() - t0
+
+
+def gym_env(plan: Plan) -> dict[str, Any] | None:
+    """Environment steps per second (``None`` when Gymnasium is not installed)."""
+    try:
+        import gymnasium  # noqa: F401
+    except ImportError:
+        return None
+    steps, seconds = _median_after_warmup(partial(time_gym_episode, plan.duration_s),
+                                          plan.repetitions)
+    return {"env_id": GYM_ENV, "control_rate_hz": GYM_RATE_HZ,
+            "rk4_steps_per_env_step": round(1.0 / (GYM_RATE_HZ * DT_S)),
+            "episode_s": plan.duration_s, "env_steps": steps, "seconds": seconds,
+            "env_steps_per_s": steps / seconds}
+
+
 def _spread(values: list[float]) -> float:
     return max(values) / min(values)
 
@@ -395,6 +438,7 @@ def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
         "batch_cost_spread": _spread([b["s_per_run"] for b in r["batch"]]),
         "reproduce_cold_s": r["reproduce"]["cold_s"],
         "reproduce_warm_s": r["reproduce"]["warm_s"],
+        "gym_env_steps_per_s": r["gym"]["env_steps_per_s"] if r.get("gym") else None,
     }
     out = []
     for t in TARGETS:
@@ -443,6 +487,8 @@ def run(quick: bool = False) -> dict[str, Any]:
     if not quick:
         _progress("uph reproduce (empty numba cache, then warm)")
     r["reproduce"] = reproduce_times(quick)
+    _progress("gym environment")
+    r["gym"] = gym_env(plan)
     r["targets"] = check_targets(r)
     r["all_targets_met"] = all(t["met"] is not False for t in r["targets"])
     return r
@@ -500,6 +546,11 @@ def format_table(r: dict[str, Any]) -> str:
                              f"empty cache {r['reproduce']['cold_s']:.1f} s, warm cache "
                              f"{r['reproduce']['warm_s']:.1f} s (every scenario x controller x "
                              "model, figures, report)"),
+        "gym            " + ("Gymnasium not installed" if not r.get("gym") else
+                             f"{r['gym']['env_id']} at {r['gym']['control_rate_hz']:g} Hz: "
+                             f"{_n(r['gym']['env_steps_per_s'])} env steps/s "
+                             f"({r['gym']['rk4_steps_per_env_step']} RK4 steps each, "
+                             f"{r['gym']['episode_s']:g} s episode)"),
         "",
         "targets" + (" (informative only with --quick)" if r["quick"] else ""),
     ]
