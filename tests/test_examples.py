@@ -6,6 +6,7 @@ import runpy
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import uph
 from uph.units import DEG
@@ -49,3 +50,15 @@ def test_study_example_is_valid():
 
     study = load_study(EXAMPLES / "study.toml")
     assert study.n_runs == 20 * 4 * 2
+
+
+def test_gym_pid_example_steers_onto_the_heading(capsys):
+    pytest.importorskip("gymnasium")
+    mod = runpy.run_path(str(EXAMPLES / "gym_pid.py"))
+    result = mod["main"](duration=20.0)
+    assert result["diverged"] == 0.0
+    # from a 30 deg step: the ITAE of an error that settles within seconds, far below the
+    # 30 deg x 20^2 / 2 s^2 = 6000 deg s of no steering at all
+    assert 0.0 < result["itae_deg_s"] < 200.0
+    assert result["return"] < 0.0
+    assert "ITAE" in capsys.readouterr().out

@@ -397,7 +397,7 @@ def time_gym_episode(duration: float) -> tuple[int, float]:
     env = gymnasium.make(GYM_ENV, scenario=SCENARIO, model=MODEL, dt=DT_S,
                          control_rate_hz=GYM_RATE_HZ, duration=duration)
     env.reset(seed=0)
-    action = np.zeros(env.action_space.shape, dtype=np.float32)
+    action = np.zeros(env.action_space.shape or (1,), dtype=np.float32)
     n, done = 0, False
     t0 = time.perf_counter()
     while not done:

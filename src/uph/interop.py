@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from uph.errors import ParameterError
+from uph.model.planing import surge_resistance
 from uph.model.plant import (
     ETA_NAMES,
     N_STATE,
@@ -40,7 +41,6 @@ from uph.model.plant import (
     derivative_into,
     plant_constants,
 )
-from uph.model.planing import surge_resistance
 from uph.params.sets import Params
 
 STATE_NAMES = (*ETA_NAMES, *NU_NAMES, "delta")

@@ -117,7 +117,7 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
         One line naming a bad or unknown option.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
+    metadata = {"render_modes": []}  # gymnasium's class attribute: no rendering
     env_id: ClassVar[str] = "uph/PlaningHull-v0"
     agent_thrust: ClassVar[bool] = True
     defaults: ClassVar[dict[str, Any]] = {**_COMMON, "surge_weight": 0.1}
@@ -266,7 +266,8 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
                 raise ParameterError(f"{self.env_id}: reset option state: expected "
                                      f"{N_STATE} finite numbers (eta, nu, delta)")
         if self._vary:
-            values = {key: dist.draw(self.np_random) for key, dist in self._vary}
+            values: dict[str, float | str] = {key: dist.draw(self.np_random)
+                                              for key, dist in self._vary}
             self._constants(self.base_params.replace(values))
         self._x[:] = 0.0
         self._x[6] = self.scenario.u0
@@ -323,8 +324,8 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
             obs = out[:N_OBS].astype(np.float32)
         truncated = not terminated and self._n >= self.max_steps
         self._done = terminated or truncated
-        info = {"time": self._k * self.dt, "thrust": float(out[OUT_THRUST]),
-                "rudder_cmd": rudder}
+        info: dict[str, Any] = {"time": self._k * self.dt,
+                                "thrust": float(out[OUT_THRUST]), "rudder_cmd": rudder}
         if terminated:
             info["diverged"] = ("non-finite state" if status == STATUS_NONFINITE
                                 else "roll or pitch beyond limits.tilt_max")
