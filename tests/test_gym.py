@@ -159,3 +159,12 @@ def test_entry_point_names_register_envs():
     assert getattr(uph.envs, attr) is uph.envs.register_envs
     uph.envs.register_envs()  # a second registration is a no-op
     assert set(IDS) <= set(gymnasium.registry)
+
+
+def test_installed_metadata_declares_the_entry_point():
+    from importlib.metadata import entry_points
+
+    found = [e for e in entry_points(group="gymnasium.envs") if e.name == "uph"]
+    if not found:
+        pytest.skip("uph is installed without this tree's metadata (reinstall it)")
+    assert found[0].load() is uph.envs.register_envs
