@@ -55,6 +55,7 @@ from uph.sim.stepper import (
     STATUS_OK,
     Work,
     advance,
+    bound_overload,
     observe,
 )
 from uph.studies.study import Distribution, parse_study
@@ -190,6 +191,11 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self._act_shape = (n_act,)
         self._delta_max = p.rudder.delta_max
+        w = self._work
+        self._advance = bound_overload(
+            advance, self._x, 0, 0, dt, 0.0, 0.0, not self.agent_thrust, self._ctrl_every,
+            self._dist, self.horizon, self._pc, self._cc, self._rc, self._cstate, w.scratch,
+            w.meas, w.ref, w.cmd, w.new_state, w.diag, w.out)
 
     # ------------------------------------------------------------------ options
 
@@ -304,7 +310,7 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
             raise RuntimeError(f"{self.env_id}: step() after the episode ended; call reset()")
         thrust, rudder = self._commands(a)
         w = self._work
-        status, done = advance(self._x, self._k, self.n_sub, self.dt, thrust, rudder,
+        status, done = self._advance(self._x, self._k, self.n_sub, self.dt, thrust, rudder,
                                not self.agent_thrust, self._ctrl_every, self._dist,
                                self.horizon, self._pc, self._cc, self._rc, self._cstate,
                                w.scratch, w.meas, w.ref, w.cmd, w.new_state, w.diag, w.out)

@@ -14,6 +14,8 @@ references), so an environment integrates exactly the plant ``uph.simulate`` doe
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -156,3 +158,19 @@ def advance(x: np.ndarray, k0: int, n_sub: int, dt: float, thrust_cmd: float,
     observe(x, (k0 + done) * dt, horizon, rc, ref, out)
     out[OUT_THRUST] = thrust
     return status, done
+
+
+def bound_overload(dispatcher: Any, *args: Any) -> Callable[..., Any]:
+    """The compiled overload of ``dispatcher`` for the types of ``args``, called once.
+
+    Calling it skips numba's type dispatch, which for the constants' NamedTuples (about 150
+    floats and arrays, typed one by one on every call) costs several microseconds: more than
+    the 20 RK4 steps of an agent step. Every later call must pass arguments of the same
+    types. Without a compiled overload (``NUMBA_DISABLE_JIT=1``) it is ``dispatcher``.
+    """
+    dispatcher(*args)  # compiles, or loads from the cache
+    try:
+        sig = tuple(dispatcher.typeof_pyval(a) for a in args)
+        return dispatcher.overloads[sig].entry_point  # type: ignore[no-any-return]
+    except (AttributeError, KeyError):
+        return dispatcher  # type: ignore[no-any-return]
