@@ -160,9 +160,9 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
             raise ParameterError(f"{self.env_id}: duration = {T:g} s: must be positive and "
                                  "at least one agent step")
         for key in ("effort_weight", "surge_weight"):
-            w = _number(self.env_id, key, cfg[key])
-            if not w >= 0.0:
-                raise ParameterError(f"{self.env_id}: {key} = {w:g}: must be >= 0")
+            weight = _number(self.env_id, key, cfg[key])
+            if not weight >= 0.0:
+                raise ParameterError(f"{self.env_id}: {key} = {weight:g}: must be >= 0")
         self.effort_weight = float(cfg["effort_weight"])
         self.surge_weight = float(cfg["surge_weight"])
         self.dt = dt
