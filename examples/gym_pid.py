@@ -24,7 +24,10 @@ I_BAND = 2.0 * DEG
 
 
 def main(duration: float = 30.0, seed: int = 0) -> dict[str, float]:
-    """Run one episode of ``paper-step``; return its ITAE [deg s], return and max |e| [deg]."""
+    """Run one episode of ``paper-step`` lasting ``duration`` s, reset with ``seed``.
+
+    Returns its ITAE [deg s], return, max |e| [deg] and whether it diverged (1.0).
+    """
     env = gymnasium.make("uph/HeadingControl-v0", scenario="paper-step", model="paper",
                          duration=duration)
     obs, _ = env.reset(seed=seed)

@@ -388,7 +388,8 @@ GYM_RATE_HZ = 50.0
 
 
 def time_gym_episode(duration: float) -> tuple[int, float]:
-    """(env steps, seconds) of one episode of :data:`GYM_ENV` with a constant action."""
+    """(env steps, seconds) of one episode of ``duration`` s of :data:`GYM_ENV`, constant
+    action."""
     import gymnasium
     import numpy as np
 
@@ -408,7 +409,8 @@ def time_gym_episode(duration: float) -> tuple[int, float]:
 
 
 def gym_env(plan: Plan) -> dict[str, Any] | None:
-    """Environment steps per second (``None`` when Gymnasium is not installed)."""
+    """Environment steps per second over episodes of ``plan.duration_s`` (``None`` when
+    Gymnasium is not installed)."""
     try:
         import gymnasium  # noqa: F401
     except ImportError:

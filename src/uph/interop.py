@@ -151,6 +151,16 @@ def jacobians(p: Params, x0: np.ndarray, u0: np.ndarray, disturbance: bool = Fal
 
     Central differences, step h_j = eps^(1/3) max(1, |z_j|) (eps the float64 epsilon),
     of the compiled derivative; the error is O(h^2), about 1e-10 relative.
+
+    Parameters
+    ----------
+    p : Params
+    x0 : array_like (13,)
+        State to linearize about.
+    u0 : array_like (2,)
+        Inputs (thrust [N], rudder command [rad]) there; thrust is not limited here.
+    disturbance : bool
+        Whether the pitching-moment disturbance acts.
     """
     plant = _Plant(p, disturbance)
     x0 = np.asarray(x0, dtype=float)

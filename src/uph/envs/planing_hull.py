@@ -291,14 +291,20 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
         return w.out[:N_OBS].astype(np.float32), info
 
     def _commands(self, a: list[float]) -> tuple[float, float]:
-        """(thrust [N], rudder command [rad]) of a valid action."""
+        """(thrust [N], rudder command [rad]) of a valid action ``a``."""
         pc = self._pc
         thrust = pc.thrust_min + 0.5 * (a[0] + 1.0) * (pc.thrust_max - pc.thrust_min)
         return thrust, a[1] * pc.delta_max
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Hold ``action`` for 1/control_rate_hz s; return (obs, reward, terminated,
-        truncated, info)."""
+        truncated, info).
+
+        Parameters
+        ----------
+        action : array_like
+            In the action space: (rudder,) or (thrust, rudder), each in [-1, 1].
+        """
         try:
             a = np.asarray(action, dtype=np.float64).tolist()
             ok = np.shape(action) == self._act_shape and all(-1.0 <= v <= 1.0 for v in a)

@@ -167,6 +167,13 @@ def bound_overload(dispatcher: Any, *args: Any) -> Callable[..., Any]:
     floats and arrays, typed one by one on every call) costs several microseconds: more than
     the 20 RK4 steps of an agent step. Every later call must pass arguments of the same
     types. Without a compiled overload (``NUMBA_DISABLE_JIT=1``) it is ``dispatcher``.
+
+    Parameters
+    ----------
+    dispatcher : numba Dispatcher
+        A kernel, e.g. :func:`advance`.
+    *args
+        Arguments of the types every later call will pass (the call is made once).
     """
     dispatcher(*args)  # compiles, or loads from the cache
     try:
