@@ -55,6 +55,20 @@ def test_trim_is_an_equilibrium_of_the_plant(model):
 
 
 @pytest.mark.parametrize("model", MODELS)
+def test_trim_with_the_disturbance_is_a_straight_run(model):
+    """The pitching moment trims the pitch (physical) or needs a rudder offset (paper)."""
+    p = uph.params.load(model)
+    x0, u0 = trim(p, U, disturbance=True)
+    f = derivative(0.0, x0, (u0[0], u0[1]), True, p)
+    assert np.allclose(f[1:], 0.0, atol=1e-9) and f[0] > 0.0
+    assert x0[STATE_NAMES.index("delta")] == u0[1]
+    if model == "paper":  # k_c (D_q(u) - D_q(0)) balanced by x_delta P_u sin(delta), eq (39)
+        assert x0[4] == 0.0 and u0[1] != 0.0
+    else:  # k_p D_q(u) balanced by the pitch stiffness: theta = k_p D_q / K_55
+        assert u0[1] == 0.0 and x0[4] != 0.0
+
+
+@pytest.mark.parametrize("model", MODELS)
 def test_jacobian_matches_python_control_linearize(model):
     p = uph.params.load(model)
     x0, u0 = trim(p, U)

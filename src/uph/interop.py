@@ -50,7 +50,7 @@ INPUT_NAMES = ("thrust", "rudder_cmd")
 DEFAULT_OUTPUTS = ("u", "psi", "r", "delta")
 """Outputs of :func:`linearize` and :func:`plant_nlsys` unless ``outputs`` says otherwise."""
 
-_U, _W, _Q, _Z, _THETA = 6, 8, 10, 2, 4
+_U, _W, _Q, _R, _Z, _THETA, _DELTA = 6, 8, 10, 11, 2, 4, 12
 
 
 def _control() -> Any:
@@ -96,11 +96,13 @@ class _Plant:
 
 
 def trim(p: Params, u: float, disturbance: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """The straight run at surge speed ``u``: state x0 (13,) and inputs (thrust, 0).
+    """The straight run at surge speed ``u``: state x0 (13,) and inputs (thrust, rudder).
 
-    Solves u' = w' = q' = z' = 0 for the thrust, heave z, pitch theta and heave velocity w
-    (everything else zero: no roll, sway, yaw, rudder), starting from thrust = R(u) of
-    eq (64) and the hull at rest.
+    Solves u' = w' = q' = z' = r' = 0 for the thrust, heave z, pitch theta, heave velocity w
+    and the rudder angle (held: delta = rudder command), with no roll, sway or yaw rate,
+    starting from thrust = R(u) of eq (64), the hull level and the rudder amidships. The
+    rudder is zero unless a constant yaw moment acts (the paper model's heading coupling
+    with the disturbance on).
 
     Parameters
     ----------
@@ -108,20 +110,23 @@ def trim(p: Params, u: float, disturbance: bool = False) -> tuple[np.ndarray, np
     u : float
         Surge speed [m/s], > 0.
     disturbance : bool
-        Whether the pitching moment of eq (13) acts (it moves the pitch trim).
+        Whether the pitching moment of eq (13) acts (it moves the pitch or heading trim).
 
     Returns
     -------
     (x0, u0) : ndarray (13,), ndarray (2,)
+        The trim state and (thrust [N], rudder command [rad]).
 
     Raises
     ------
     ParameterError
-        ``u`` not positive, or a trim that needs thrust outside [thrust.min, thrust.max].
+        ``u`` not positive, a trim outside the thrust or rudder range, or no straight run
+        (a state other than the position still moving at the solution).
     """
     from scipy.optimize import root
 
-    if not (isinstance(u, int | float) and math.isfinite(u) and u > 0.0):
+    if isinstance(u, bool) or not (isinstance(u, int | float) and math.isfinite(u)
+                                   and u > 0.0):
         raise ParameterError(f"u = {u!r} m/s: must be a positive speed")
     plant = _Plant(p, disturbance)
     pc = plant.pc
@@ -129,20 +134,29 @@ def trim(p: Params, u: float, disturbance: bool = False) -> tuple[np.ndarray, np
     def state(z: np.ndarray) -> np.ndarray:
         x = np.zeros(N_STATE)
         x[_U] = u
-        x[_Z], x[_THETA], x[_W] = z[1], z[2], z[3]
+        x[_Z], x[_THETA], x[_W], x[_DELTA] = z[1], z[2], z[3], z[4]
         return x
 
     def residual(z: np.ndarray) -> np.ndarray:
-        d = plant.f(state(z), z[0], 0.0, limit=False)
-        return np.array([d[_U], d[_W], d[_Q], d[_Z]])
+        d = plant.f(state(z), z[0], z[4], limit=False)
+        return np.array([d[_U], d[_W], d[_Q], d[_Z], d[_R]])
 
-    guess = np.array([surge_resistance(u, pc.R_1, pc.R_0, pc.u_blend), 0.0, 0.0, 0.0])
+    guess = np.array([surge_resistance(u, pc.R_1, pc.R_0, pc.u_blend), 0.0, 0.0, 0.0, 0.0])
     sol = root(residual, guess, tol=1e-12)
-    thrust = float(sol.x[0])
-    if not (pc.thrust_min <= thrust <= pc.thrust_max) or not sol.success:
+    thrust, rudder = float(sol.x[0]), float(sol.x[4])
+    if not (pc.thrust_min <= thrust <= pc.thrust_max):
         raise ParameterError(f"u = {u:g} m/s: the straight run needs thrust {thrust:.4g} N, "
                              f"outside thrust [{pc.thrust_min:g}, {pc.thrust_max:g}] N")
-    return state(sol.x), np.array([thrust, 0.0])
+    if not abs(rudder) < pc.delta_max:
+        raise ParameterError(f"u = {u:g} m/s: the straight run needs rudder "
+                             f"{math.degrees(rudder):.3g} deg, beyond rudder.delta_max")
+    x0 = state(sol.x)
+    moving = np.abs(plant.f(x0, thrust, rudder, limit=False)[2:])
+    if not np.max(moving) <= 1e-8 * max(1.0, u):
+        name = STATE_NAMES[2 + int(np.argmax(moving))]
+        raise ParameterError(f"u = {u:g} m/s: no straight-run trim ({name}' = "
+                             f"{np.max(moving):.3g} at the best solution)")
+    return x0, np.array([thrust, rudder])
 
 
 def jacobians(p: Params, x0: np.ndarray, u0: np.ndarray, disturbance: bool = False
