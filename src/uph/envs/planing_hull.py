@@ -46,7 +46,7 @@ from uph.errors import ParameterError
 from uph.model.plant import N_STATE, plant_constants
 from uph.params import Params
 from uph.scenarios.registry import SCENARIOS, Scenario, get_scenario
-from uph.sim.simulate import DT_MAX, MODELS, resolve_params
+from uph.sim import DT_MAX, MODELS, resolve_params
 from uph.sim.stepper import (
     N_OBS,
     OBS_NAMES,
