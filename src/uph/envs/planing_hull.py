@@ -221,6 +221,8 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
             raise ParameterError(f"{self.env_id}: randomize needs model to be a model id "
                                  f"({', '.join(MODELS)}); put a Params' changes in overrides")
         try:
+            # a study validates the [vary] table: each key at its centre and extremes (the
+            # scenario only matters for its duration check, so an unregistered one is fine)
             study = parse_study({"scenario": sc.id if sc.id in SCENARIOS else "paper-step",
                                  "model": model, "controllers": ["ptsmc-2nd"], "samples": 1,
                                  "vary": table})
