@@ -5,12 +5,40 @@
 >>> ds = uph.simulate("paper-step", controller="tsmc-2nd", model="paper", duration=1.0)
 >>> float(ds.u[-1]) > 0
 True
+
+The layers above the simulator are imported on first use (module ``__getattr__``), so
+``import uph`` stays fast and Dask stays optional:
+
+>>> sorted(uph.__all__)[:4]
+['__version__', 'analysis', 'control', 'errors']
+>>> uph.analysis.metrics(ds)["controller"]
+'tsmc-2nd'
 """
 
-__version__ = "0.1.0"
+from __future__ import annotations
 
-from uph import control, errors, model, params, scenarios, sim, units  # noqa: E402
-from uph.sim import simulate  # noqa: E402
+import importlib
+from types import ModuleType
 
-__all__ = ["__version__", "control", "errors", "model", "params", "scenarios", "sim",
-           "simulate", "units"]
+from uph import control, errors, model, params, scenarios, sim, units
+from uph._version import __version__
+from uph.sim import simulate
+
+_LAZY = ("analysis", "report", "studies")
+"""Subpackages imported on first attribute access (``uph.analysis.metrics(ds)``)."""
+
+__all__ = ["__version__", "analysis", "control", "errors", "model", "params", "report",
+           "scenarios", "sim", "simulate", "studies", "units"]
+
+
+def __getattr__(name: str) -> ModuleType:
+    """Import a lazy subpackage (:data:`_LAZY`) on first access."""
+    if name in _LAZY:
+        module = importlib.import_module(f"uph.{name}")
+        globals()[name] = module
+        return module
+    raise AttributeError(f"module 'uph' has no attribute '{name}'")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

@@ -155,10 +155,11 @@ def _model_doc(model: str) -> str:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from uph.reproduce import reproduce
+    from uph.reproduce import reproduce, summary_line
 
     models = ("paper", "physical") if args.model == "both" else (args.model,)
-    reproduce(Path(args.out), models=models, dt=args.dt, progress=None)
+    doc = reproduce(Path(args.out), models=models, dt=args.dt, progress=None)
+    print(summary_line(doc, Path(args.out)))
     return EXIT_OK
 
 

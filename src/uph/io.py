@@ -1,15 +1,18 @@
 """Atomic file output: write to a temporary file beside the target, then rename.
 
 An interrupted run leaves either the old file or the new one, never a truncated one.
+Every file is given the usual mode (``0666`` less the umask), whoever calls.
 """
 
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import os
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import xarray as xr
 
@@ -55,8 +58,57 @@ def write_text(target: str | Path, text: str) -> Path:
     return write_bytes(target, text.encode("utf-8"))
 
 
-def write_netcdf(ds: xr.Dataset, target: str | Path) -> Path:
-    """Write a Dataset as NetCDF (scipy engine: no extra dependency) atomically."""
+NETCDF_COMPRESSION: dict[str, Any] = {"zlib": True, "complevel": 4, "shuffle": True}
+"""Encoding of every variable of a NetCDF file uph writes (NetCDF-4/HDF5, lossless)."""
+
+
+def netcdf_engine() -> str:
+    """The xarray engine :func:`write_netcdf` uses: ``h5netcdf`` (compressed NetCDF-4) when
+    it is installed (a dependency of uph), else ``scipy`` (NetCDF-3, uncompressed).
+
+    Returns
+    -------
+    str
+        ``"h5netcdf"`` or ``"scipy"``.
+    """
+    return "h5netcdf" if importlib.util.find_spec("h5netcdf") is not None else "scipy"
+
+
+def write_netcdf(ds: xr.Dataset, target: str | Path, compress: bool = True,
+                 single_precision: bool = False) -> Path:
+    """Write a Dataset as NetCDF atomically, zlib-compressed where the engine allows.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The run (any Dataset).
+    target : str or Path
+        File to write; replaced atomically.
+    compress : bool
+        Compress every variable losslessly (:data:`NETCDF_COMPRESSION`; NetCDF-4 through
+        h5netcdf). Lossless: the values read back are the values written.
+    single_precision : bool
+        Store the float variables as float32 (7 significant digits; about 2.5 times
+        smaller once compressed) and only the coordinates as float64. ``uph reproduce``
+        writes its runs so; its ``metrics.json`` comes from the float64 runs in memory.
+
+    Returns
+    -------
+    Path
+        ``target``. Read it back with ``xarray.open_dataset(target)`` (any engine that
+        reads the format; xarray picks it).
+    """
+    engine = netcdf_engine()
+    encoding: dict[str, dict[str, Any]] = {}
+    for name in ds.data_vars:
+        kind = ds[name].dtype.kind
+        enc: dict[str, Any] = {}
+        if compress and engine == "h5netcdf" and kind in "fiub":
+            enc.update(NETCDF_COMPRESSION)
+        if single_precision and kind == "f":
+            enc["dtype"] = "float32"
+        if enc:
+            encoding[str(name)] = enc
     with atomic_path(target, suffix=".nc") as tmp:
-        ds.to_netcdf(tmp, engine="scipy")
+        ds.to_netcdf(tmp, engine=engine, encoding=encoding)  # type: ignore[call-overload]
     return Path(target)

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -19,13 +18,21 @@ from typing import Any
 
 import xarray as xr
 
-from uph import __version__
-from uph.analysis.claims import RunKey, evaluate_claims
+from uph._version import __version__
+from uph.analysis.claims import (
+    NOT_REPRODUCED,
+    NOT_RUN,
+    PARTIAL,
+    REPRODUCED,
+    RunKey,
+    evaluate_claims,
+)
 from uph.analysis.metrics import metrics as run_metrics
 from uph.control.registry import PAPER_CONTROLLERS
 from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
 from uph.params import Params
+from uph.progress import Progress
 from uph.scenarios.registry import PAPER_SCENARIOS
 from uph.sim.simulate import resolve_params, simulate, step_counts
 
@@ -91,23 +98,30 @@ SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]]
 readings of the paper (values in the parameter files' units; docs/model.md#sensitivity)."""
 
 
-class Progress:
-    """A one-line progress bar on a terminal; silent otherwise."""
+def summary_line(doc: dict[str, Any], out: Path) -> str:
+    """The one line ``uph reproduce`` ends with: runs, claim counts per status, the report.
 
-    def __init__(self, total: int, enabled: bool | None = None, stream: Any = None):
-        self.total, self.done = total, 0
-        self.stream = stream or sys.stderr
-        self.enabled = self.stream.isatty() if enabled is None else enabled
+    Parameters
+    ----------
+    doc : dict
+        The ``metrics.json`` document :func:`reproduce` returns.
+    out : Path
+        The output directory.
 
-    def advance(self, label: str) -> None:
-        """Count one finished item."""
-        self.done += 1
-        if self.enabled:
-            n = 30 * self.done // max(self.total, 1)
-            self.stream.write(f"\r[{'#' * n}{'.' * (30 - n)}] {self.done}/{self.total} {label:<48}")
-            if self.done == self.total:
-                self.stream.write("\n")
-            self.stream.flush()
+    Returns
+    -------
+    str
+        E.g. ``reproduce: 26 runs (26 ok); claims: 14 reproduced, 2 partial, 6
+        not-reproduced; report results/report.html``.
+    """
+    runs = doc.get("runs", [])
+    statuses = [str(r.get("status", "ok")) for r in runs]
+    run_counts = ", ".join(f"{statuses.count(s)} {s}" for s in dict.fromkeys(sorted(statuses)))
+    claims = [str(c.get("status")) for c in doc.get("claims", [])]
+    order = (REPRODUCED, PARTIAL, NOT_REPRODUCED, NOT_RUN)
+    claim_counts = ", ".join(f"{claims.count(s)} {s}" for s in order if s in claims)
+    return (f"reproduce: {len(runs)} runs ({run_counts or 'none'}); claims: "
+            f"{claim_counts or 'none'}; report {out / 'report.html'}")
 
 
 def prepare_output(out: Path) -> None:
@@ -143,7 +157,7 @@ def run_all(keys: Iterable[RunKey], dt: float, progress: Progress | None = None,
         for key, ds, err in pool.map(lambda k: _simulate(k, dt, overrides), keys):
             out[key] = (ds, err)
             if progress:
-                progress.advance("/".join(key))
+                progress.advance(label="/".join(key))
     return out
 
 
@@ -173,7 +187,7 @@ def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = 
                          "nominal": _with_unit(p, key, p.entries[key].value),
                          "itae_ratio": itae, "max_error_ratio": emax})
             if progress:
-                progress.advance(f"sensitivity {model} {key}={value}")
+                progress.advance(label=f"sensitivity {model} {key}={value}")
     return rows
 
 
@@ -201,7 +215,7 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     keys = [(s, c, m) for m in models for s in PAPER_SCENARIOS for c in PAPER_CONTROLLERS]
     keys += [(ACTUATOR_RUN[0], ACTUATOR_RUN[1], m) for m in models]
     n_sens = sum(len(SENSITIVITY.get(m, ())) for m in models)
-    bar = Progress(len(keys) + n_sens + 1, enabled=progress)
+    bar = Progress(len(keys) + n_sens + 1, enabled=progress, unit="runs")
     simulate("paper-step", controller="pptsmc-2nd", duration=0.01)  # compile once, up front
     results = run_all(keys, dt, bar, workers)
 
@@ -219,7 +233,7 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
             continue
         runs[key] = ds
         path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
-        write_netcdf(ds, path)
+        write_netcdf(ds, path, single_precision=True)
         written.add(path.name)
         m = run_metrics(ds)
         m["status"] = "ok"
@@ -243,5 +257,6 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     build_report(runs, doc, figures, sens, list(ASSUMPTIONS), out / "report.html",
                  docs_href=_docs_href(out))
     write_text(out / "metrics.json", json.dumps(doc, indent=2) + "\n")
-    bar.advance("report")
+    bar.advance(label="report")
+    bar.close()
     return doc

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from uph.sim.simulate import SETTLING_FRACTION  # one definition: the in-loop one
 from uph.units import DEG, KNOT
 
 __all__ = ["iae", "itae", "max_abs", "metrics", "metrics_from_summary", "overshoot",
@@ -38,8 +39,6 @@ FloatArray = npt.NDArray[np.float64]
 SIGNIFICANT_DIGITS = 6
 """Significant digits every float of :func:`metrics` is rounded to."""
 
-SETTLING_FRACTION = 0.02
-"""Half-width of the settling band as a fraction of the step size (2 %)."""
 
 _TIME_TOL = 1e-9
 """Relative tolerance on window bounds, so a sample at 19.999999999997 s counts as 20 s."""

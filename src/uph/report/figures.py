@@ -32,8 +32,8 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from uph.control import CONTROLLERS
 from uph.io import atomic_path
+from uph.report.kit import paper_name
 from uph.units import DEG, KNOT
 
 __all__ = ["FIGURES", "FigureSpec", "RunKey", "Runs", "figure_filename", "figure_spec",
@@ -216,11 +216,6 @@ def figure_spec(path: str | os.PathLike[str]) -> FigureSpec | None:
 # ----------------------------------------------------------------------------- helpers
 
 
-def _paper_name(controller_id: str) -> str:
-    spec = CONTROLLERS.get(controller_id)
-    return spec.paper_name if spec is not None else controller_id
-
-
 def _values(ds: Any, name: str) -> FloatArray | None:
     """A variable of a run as a float array, or None if the run lacks it."""
     try:
@@ -335,7 +330,7 @@ class _Drawer:
                scale: float, labels: Mapping[str, str] | None = None) -> None:
         """Plot ``var / scale`` of each controller's run; note the missing ones."""
         for c in controllers:
-            label = (labels or {}).get(c, _paper_name(c))
+            label = (labels or {}).get(c, paper_name(c))
             ds = self.run(scenario, c)
             y = None if ds is None else _values(ds, var)
             if ds is None or y is None:
@@ -473,7 +468,7 @@ class _Drawer:
             ds = self.run(sc, c)
             dq = None if ds is None else _values(ds, "pitching_moment")
             if ds is not None and dq is not None:
-                a.ax.plot(_time(ds), dq, color="tab:brown", label=f"D_q ({_paper_name(c)} run)")
+                a.ax.plot(_time(ds), dq, color="tab:brown", label=f"D_q ({paper_name(c)} run)")
                 a.curves.append(dq)
                 break
         else:

@@ -214,7 +214,7 @@ _UNITS = {
 
 def to_dataset(logs: LogBuffers, n: int, attrs: dict) -> xr.Dataset:
     """Assemble the labelled Dataset from the first ``n`` log rows."""
-    from uph import __version__
+    from uph._version import __version__
 
     x, cmd, ref, diag, aux = (a[:n] for a in (logs.x, logs.cmd, logs.ref, logs.diag, logs.aux))
     d = {name: diag[:, i] for i, name in enumerate(autopilot.DIAG_NAMES)}

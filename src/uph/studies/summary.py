@@ -14,11 +14,7 @@ heading ITAE over the ``ok`` runs of one controller; the ranking sorts by the la
 
 from __future__ import annotations
 
-import base64
-import html
-import io
 import math
-import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -29,9 +25,9 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from uph.io import atomic_path
+from uph.io import write_text
+from uph.report.kit import MISSING, esc, figure_png, img_tag, num, page, pct, table
 from uph.studies.study import Study
-from uph.studies.sweep import FILE_MODE
 
 __all__ = ["build_summary", "sensitivity", "write_summary"]
 
@@ -41,32 +37,41 @@ WORST_CASES = 10
 ITAE = "heading_itae_deg_s"
 MAX_ERR = "heading_max_abs_error_deg"
 
-_CSS = """
-body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
-       max-width: 72em; padding: 0 1em; color: #222; line-height: 1.45; }
-h1 { font-size: 1.5em; margin-bottom: 0.2em; }
-h2 { font-size: 1.2em; margin-top: 2em; border-bottom: 1px solid #ccc; padding-bottom: 0.2em; }
-table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.9em; }
-th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; vertical-align: top; }
-th { background: #f0f0f0; text-align: left; }
-td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
-img { max-width: 100%; }
-p.note { color: #555; font-size: 0.9em; }
-code { background: #f4f4f4; padding: 0 0.2em; }
-"""
-
-
 def write_summary(runs: pd.DataFrame, study: Study, path: str | Path) -> Path:
-    """Write ``summary.html`` for the table ``runs`` of ``study`` (atomically, mode 0644)."""
-    path = Path(path)
-    with atomic_path(path, suffix=".tmp") as tmp:
-        tmp.write_text(build_summary(runs, study), encoding="utf-8")
-        os.chmod(tmp, FILE_MODE)
-    return path
+    """Write ``summary.html`` for the table ``runs`` of ``study`` (atomically).
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        The study's table (``runs.parquet``).
+    study : Study
+        The study it belongs to.
+    path : str or Path
+        The HTML file to write.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    return write_text(path, build_summary(runs, study))
 
 
 def build_summary(runs: pd.DataFrame, study: Study) -> str:
-    """The HTML text of the summary (a pure function of its inputs)."""
+    """The HTML text of the summary (a pure function of its inputs).
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        The study's table (``runs.parquet``).
+    study : Study
+        The study it belongs to.
+
+    Returns
+    -------
+    str
+        The page (:func:`uph.report.kit.page`).
+    """
     with matplotlib.style.context("default"):
         return _build(runs, study)
 
@@ -75,10 +80,6 @@ def _build(runs: pd.DataFrame, study: Study) -> str:
     controllers = list(study.controllers)
     ok = runs[runs["status"] == "ok"]
     parts = [
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n",
-        f"<title>uph sweep {_e(study.name)} ({_e(study.study_id)})</title>\n",
-        f"<style>{_CSS}</style>\n</head>\n<body>\n",
-        f"<h1>Robustness study <code>{_e(study.name)}</code></h1>\n",
         _study_section(runs, study),
         "<h2>Success rate</h2>\n",
         _success_table(runs, study),
@@ -99,8 +100,8 @@ def _build(runs: pd.DataFrame, study: Study) -> str:
     failed = runs[runs["status"] != "ok"]
     if not failed.empty:
         parts += ["<h2>Failed runs</h2>\n", _failed_table(failed, study)]
-    parts.append("</body>\n</html>\n")
-    return "".join(parts)
+    return page(f"uph sweep {study.name} ({study.study_id})",
+                f"Robustness study <code>{esc(study.name)}</code>", "".join(parts))
 
 
 # ---------------------------------------------------------------------------- sections
@@ -166,7 +167,7 @@ def _stats_table(ok: pd.DataFrame, controllers: Sequence[str]) -> str:
         for col in (MAX_ERR, ITAE):
             v = sub[col].dropna().to_numpy()
             cells += ([_num(np.median(v)), _num(np.quantile(v, 0.9)), _num(v.max())] if v.size
-                      else ["-"] * 3)
+                      else [MISSING] * 3)
         rows.append(cells)
     head = ["controller", "ok runs", "max |e| median [deg]", "p90", "max",
             "ITAE median [s deg]", "p90", "max"]
@@ -184,8 +185,8 @@ def _grid_table(runs: pd.DataFrame, study: Study) -> str:
             mx = s.loc[s["status"] == "ok", MAX_ERR].dropna()
             rows.append([*map(_fmt_value, vals), c,
                          _pct((s["status"] == "ok").mean() if len(s) else math.nan),
-                         _num(okv.median()) if okv.size else "-",
-                         _num(mx.median()) if mx.size else "-"])
+                         _num(okv.median()) if okv.size else MISSING,
+                         _num(mx.median()) if mx.size else MISSING])
     head = [*keys, "controller", "success rate", "ITAE median [s deg]",
             "max |e| median [deg]"]
     return _table(head, rows, [True] * len(keys) + [False, True, True, True])
@@ -322,30 +323,27 @@ def _maybe_log(ax: Any, values: np.ndarray, axis: str) -> None:
 
 
 def _img(fig: Figure, alt: str) -> str:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
-    data = base64.b64encode(buf.getvalue()).decode("ascii")
-    return (f"<figure><img alt=\"{_e(alt)}\" src=\"data:image/png;base64,{data}\">"
-            f"<figcaption>{_e(alt)}</figcaption></figure>\n")
+    return (f"<figure>{img_tag(figure_png(fig), alt)}"
+            f"<figcaption>{esc(alt)}</figcaption></figure>\n")
 
 
 # ----------------------------------------------------------------------------- helpers
 
 
 def _e(text: Any) -> str:
-    return html.escape(str(text), quote=True)
+    return esc(text)
 
 
 def _num(x: Any, digits: int = 4) -> str:
     try:
         v = float(x)
     except (TypeError, ValueError):
-        return _e(x)
-    return "-" if not math.isfinite(v) else f"{v:.{digits}g}"
+        return str(x)
+    return num(v, digits)
 
 
 def _pct(x: float) -> str:
-    return "-" if not math.isfinite(x) else f"{100.0 * x:.1f} %"
+    return pct(x)
 
 
 def _fmt_value(x: Any) -> str:
@@ -355,10 +353,5 @@ def _fmt_value(x: Any) -> str:
 
 
 def _table(head: Sequence[str], rows: Sequence[Sequence[str]], numeric: Sequence[bool]) -> str:
-    th = "".join(f"<th>{_e(h)}</th>" for h in head)
-    body = []
-    for r in rows:
-        cells = "".join(f"<td class=\"num\">{_e(v)}</td>" if n else f"<td>{_e(v)}</td>"
-                        for v, n in zip(r, numeric, strict=True))
-        body.append(f"<tr>{cells}</tr>\n")
-    return f"<table>\n<tr>{th}</tr>\n{''.join(body)}</table>\n"
+    """A kit table from plain-text cells (escaped here)."""
+    return table([esc(h) for h in head], [[esc(v) for v in r] for r in rows], numeric) + "\n"

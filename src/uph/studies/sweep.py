@@ -26,13 +26,12 @@ import math
 import os
 import resource
 import sys
-import threading
 import time
 import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -41,6 +40,7 @@ import pyarrow.parquet as pq
 
 from uph.errors import ParameterError, SimulationDiverged
 from uph.io import atomic_path
+from uph.progress import Progress
 from uph.studies.study import Study, load_study
 
 __all__ = ["CONNECT_TIMEOUT_S", "METRIC_COLUMNS", "STATUSES", "SweepResult", "cli_main",
@@ -279,7 +279,7 @@ def run_study(study: Study, out: str | Path, scheduler: str | None = None,
         if not n_workers and todo and progress:
             print(f"uph: the scheduler has no workers yet; the study waits for them "
                   f"({study.n_runs} runs)", file=sys.stderr)
-        bar = _Progress(study.n_runs, sum(len(study.chunk_range(c)) for c in done),
+        bar = Progress(study.n_runs, sum(len(study.chunk_range(c)) for c in done),
                         enabled=progress)
         failed: dict[int, pd.DataFrame] = {}
         t0 = time.perf_counter()
@@ -305,7 +305,7 @@ def run_study(study: Study, out: str | Path, scheduler: str | None = None,
     )
 
 
-def _compute(client: Any, study: Study, out: Path, todo: list[int], bar: _Progress
+def _compute(client: Any, study: Study, out: Path, todo: list[int], bar: Progress
              ) -> dict[int, pd.DataFrame]:
     from distributed import as_completed
 
@@ -388,7 +388,7 @@ def _worker_peaks(client: Any) -> dict[str, float]:
 
 
 def _study_doc(study: Study) -> dict[str, Any]:
-    from uph import __version__
+    from uph._version import __version__
 
     return {"study_id": study.study_id, "fingerprint": study.fingerprint,
             "n_runs": study.n_runs, "n_chunks": study.n_chunks, "uph_version": __version__,
@@ -486,72 +486,8 @@ def _assemble(out: Path, study: Study, failed: dict[int, pd.DataFrame]) -> pd.Da
 # ---------------------------------------------------------------------------- progress
 
 
-class _Progress:
-    """``runs done/total, runs/s, time left`` on one terminal line; silent otherwise.
-
-    Finished chunks count exactly (:meth:`finish`); the runs a running chunk has reported
-    (:meth:`partial`, from the workers' events) count until it finishes, so the bar moves
-    run by run. A retried chunk's reports never count twice.
-    """
-
-    def __init__(self, total: int, done: int, enabled: bool = True,
-                 stream: TextIO | None = None):
-        self.total, self.done, self.start_done = total, done, done
-        self.stream = stream or sys.stderr
-        self.enabled = enabled and bool(getattr(self.stream, "isatty", lambda: False)())
-        self.t0 = time.perf_counter()
-        self._running: dict[int, int] = {}
-        self._finished: set[int] = set()
-        self._lock = threading.Lock()
-        self._draw()
-
-    def partial(self, chunk: int, runs: int) -> None:
-        """Chunk ``chunk`` has finished ``runs`` of its runs."""
-        with self._lock:
-            if chunk not in self._finished:
-                self._running[chunk] = max(self._running.get(chunk, 0), int(runs))
-                self._draw()
-
-    def finish(self, chunk: int, runs: int) -> None:
-        """Chunk ``chunk`` is done: all ``runs`` of it."""
-        with self._lock:
-            self._running.pop(chunk, None)
-            self._finished.add(chunk)
-            self.done += runs
-            self._draw()
-
-    def advance(self, n: int) -> None:
-        """``n`` more runs are done."""
-        with self._lock:
-            self.done += n
-            self._draw()
-
-    def _draw(self) -> None:
-        if not self.enabled:
-            return
-        done = min(self.done + sum(self._running.values()), self.total)
-        elapsed = time.perf_counter() - self.t0
-        new = done - self.start_done
-        rate = new / elapsed if elapsed > 0 and new else 0.0
-        left = (self.total - done) / rate if rate > 0 else math.nan
-        eta = "--:--" if not math.isfinite(left) else _clock(left)
-        width = 30
-        k = width * done // max(self.total, 1)
-        self.stream.write(f"\r[{'#' * k}{'.' * (width - k)}] {done}/{self.total} runs  "
-                          f"{rate:6.1f} runs/s  left {eta}  ")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.enabled:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-def _clock(seconds: float) -> str:
-    s = int(round(seconds))
-    h, rest = divmod(s, 3600)
-    m, s = divmod(rest, 60)
-    return f"{h}:{m:02d}:{s:02d}" if h else f"{m:02d}:{s:02d}"
+_Progress = Progress
+"""The one progress bar of uph (:class:`uph.progress.Progress`), under its old name."""
 
 
 # --------------------------------------------------------------------------------- CLI
