@@ -29,6 +29,7 @@ THRUST_KEYS = {"max_abs_n"}
 BOUND_KEYS = {"max_abs_error_over_rho"}
 HEADING_EXTENSIONS = {"final_abs_error_deg"}
 SURGE_EXTENSIONS = {"settling_times_s"}
+RUDDER_EXTENSIONS = {"total_variation_deg", "rms_rate_deg_s"}
 
 
 # ------------------------------------------------------------------ array functions
@@ -269,7 +270,7 @@ def test_metrics_keys_match_the_contract():
     assert set(m) == CONTRACT_KEYS
     assert set(m["heading"]) == HEADING_KEYS | HEADING_EXTENSIONS
     assert set(m["surge"]) == SURGE_KEYS | SURGE_EXTENSIONS
-    assert set(m["rudder"]) == RUDDER_KEYS
+    assert set(m["rudder"]) == RUDDER_KEYS | RUDDER_EXTENSIONS
     assert set(m["thrust"]) == THRUST_KEYS
     assert set(m["prescribed_bound"]) == BOUND_KEYS
     assert (m["scenario"], m["controller"], m["model"]) == ("synthetic", "pptsmc-2nd", "paper")
@@ -390,3 +391,91 @@ def test_metrics_and_controllers_wrap_angles_alike(a):
     assert -math.pi < w <= math.pi
     assert w == pytest.approx(wrap_angle(a), abs=1e-12)
     assert math.sin(w) == pytest.approx(math.sin(a), abs=1e-9)
+
+
+# ------------------------------------------------------------- rudder effort, schema
+
+
+def test_rudder_effort_closed_form():
+    # delta = 10 deg sin t, rate = 10 deg cos t on [0, 20] s
+    m = metrics(make_dataset())["rudder"]
+    T = T_END  # TV = 10 deg * integral of |cos t|: 2 per half period, 6 of them, then sin
+    assert 6.0 * math.pi < T < 6.5 * math.pi
+    assert m["total_variation_deg"] == pytest.approx(10.0 * (12.0 + math.sin(T)), rel=1e-5)
+    rms_exact = 10.0 * math.sqrt(0.5 + math.sin(2.0 * T) / (4.0 * T))
+    assert m["rms_rate_deg_s"] == pytest.approx(rms_exact, rel=1e-5)
+
+
+def test_rudder_rms_rate_from_position_when_rate_missing():
+    with_rate = metrics(make_dataset())["rudder"]
+    without = metrics(make_dataset(with_rate=False))["rudder"]
+    assert without["rms_rate_deg_s"] == pytest.approx(with_rate["rms_rate_deg_s"], rel=1e-3)
+    assert without["total_variation_deg"] == with_rate["total_variation_deg"]
+
+
+@given(arrays(np.float64, st.integers(2, 50), elements=st.floats(-1.0, 1.0)))
+def test_total_variation_properties(x):
+    tv = analysis.total_variation(x)
+    assert tv >= abs(x[-1] - x[0]) - 1e-12  # never less than the net change
+    assert analysis.total_variation(x[::-1]) == pytest.approx(tv)
+    assert analysis.total_variation(2.0 * x + 3.0) == pytest.approx(2.0 * tv)
+
+
+def test_metrics_of_a_minimal_dataset_says_what_it_cannot():
+    t = np.linspace(0.0, 10.0, 1001)
+    ds = xr.Dataset({"psi": ("time", 0.5 * (1 - np.exp(-t))),
+                     "psi_ref": ("time", np.full_like(t, 0.5))}, coords={"time": t})
+    with pytest.warns(UserWarning) as record:
+        m = metrics(ds)
+    assert len(record) == 1
+    text = str(record[0].message)
+    assert "\n" not in text and "surge (u, u_ref)" in text and "rudder (delta)" in text
+    assert m["heading"]["itae_deg_s"] == pytest.approx(
+        0.5 / DEG * (1.0 - 11.0 * math.exp(-10.0)), rel=1e-4)
+    assert m["surge"]["itae_kn_s"] is None and m["rudder"]["total_variation_deg"] is None
+    assert m["thrust"]["max_abs_n"] is None
+    assert m["prescribed_bound"]["max_abs_error_over_rho"] is None
+    json.dumps(m)  # nulls, not NaN
+
+
+def test_metrics_wraps_the_error_it_computes_itself():
+    t = np.linspace(0.0, 1.0, 11)
+    ds = xr.Dataset({"psi": ("time", np.full_like(t, math.pi - 0.01)),
+                     "psi_ref": ("time", np.full_like(t, -math.pi + 0.01)),
+                     "u": ("time", np.ones_like(t)), "u_ref": ("time", np.ones_like(t)),
+                     "delta": ("time", np.zeros_like(t)), "thrust": ("time", np.zeros_like(t)),
+                     "rho": ("time", np.ones_like(t))}, coords={"time": t})
+    m = metrics(ds)
+    assert m["heading"]["max_abs_error_deg"] == pytest.approx(0.02 / DEG, rel=1e-5)
+
+
+def test_metrics_without_a_core_variable_is_one_line():
+    from uph.errors import ParameterError
+
+    ds = xr.Dataset({"psi": ("time", np.zeros(3))}, coords={"time": [0.0, 1.0, 2.0]})
+    with pytest.raises(ParameterError, match="lacks psi_ref") as exc:
+        metrics(ds)
+    assert "\n" not in str(exc.value)
+
+
+def test_one_schema_for_every_metrics_path():
+    from uph.analysis.runmetrics import FIELDS, STUDY_COLUMNS, UNITS, RunMetrics
+    from uph.analysis import metrics_from_summary
+    from uph.sim import simulate_summary
+
+    a = metrics(make_dataset())
+    b = metrics_from_summary(simulate_summary("paper-step", controller="tsmc-2nd",
+                                              duration=1.0))
+
+    def shape(d):
+        return {k: sorted(v) if isinstance(v, dict) else None for k, v in d.items()}
+
+    assert shape(a) == shape(b)
+    assert RunMetrics.from_dict(a).to_dict() == a
+    assert {(f.group, f.key) for f in FIELDS} == {
+        (g, k) for g, v in a.items() if isinstance(v, dict) for k in v} - {
+        ("surge", "settling_times_s")}
+    assert all(UNITS[f.name] for f in FIELDS)
+    row = RunMetrics.from_dict(a).row()
+    assert tuple(row) == STUDY_COLUMNS
+    assert row["heading_itae_deg_s"] == a["heading"]["itae_deg_s"]

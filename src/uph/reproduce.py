@@ -28,6 +28,7 @@ from uph.analysis.claims import (
     evaluate_claims,
 )
 from uph.analysis.metrics import metrics as run_metrics
+from uph.analysis.runmetrics import RunMetrics
 from uph.control.registry import PAPER_CONTROLLERS
 from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
@@ -39,14 +40,8 @@ from uph.sim.simulate import resolve_params, simulate, step_counts
 ACTUATOR_RUN = ("rudder-step", "open-loop")
 """The actuator test of Fig. 5 (scenario, controller), run for every model."""
 
-EMPTY_METRICS: dict[str, dict[str, None]] = {
-    "heading": dict.fromkeys(("itae_deg_s", "iae_deg_s", "max_abs_error_deg", "settling_time_s",
-                              "overshoot_deg")),
-    "surge": dict.fromkeys(("itae_kn_s", "max_abs_error_kn", "settling_time_s")),
-    "rudder": dict.fromkeys(("max_abs_deg", "max_rate_deg_s")),
-    "thrust": dict.fromkeys(("max_abs_n",)),
-    "prescribed_bound": dict.fromkeys(("max_abs_error_over_rho",)),
-}
+EMPTY_METRICS: dict[str, Any] = {
+    k: v for k, v in RunMetrics().to_dict().items() if isinstance(v, dict)}
 """The metric keys of a run that diverged, all null (metrics.json keeps one shape)."""
 
 

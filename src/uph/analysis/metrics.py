@@ -27,11 +27,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from uph.analysis.runmetrics import RunMetrics
 from uph.sim.simulate import SETTLING_FRACTION  # one definition: the in-loop one
 from uph.units import DEG, KNOT
 
-__all__ = ["iae", "itae", "max_abs", "metrics", "metrics_from_summary", "overshoot",
-           "settling_time"]
+__all__ = ["iae", "itae", "max_abs", "metrics", "metrics_from_summary", "overshoot", "rms",
+           "run_metrics", "settling_time", "total_variation"]
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
@@ -281,13 +282,71 @@ def _surge_settling(
     return out
 
 
-def _rudder_rate_max(ds: Any, t: FloatArray, delta: FloatArray) -> float:
+def _rudder_rate(ds: Any, t: FloatArray, delta: FloatArray) -> FloatArray:
+    """The rudder rate [rad/s]: the logged one, or backward differences of the position."""
     if "delta_rate" in ds:
-        return max_abs(np.asarray(ds["delta_rate"].values, dtype=np.float64))
-    # Datasets written without the actual rate: backward differences of the position.
+        return np.asarray(ds["delta_rate"].values, dtype=np.float64)
     if delta.size < 2:
-        return 0.0
-    return max_abs(np.diff(delta) / np.diff(t))
+        return np.zeros(delta.size)
+    return np.concatenate(([0.0], np.diff(delta) / np.diff(t)))
+
+
+def total_variation(x: ArrayLike) -> float:
+    """Total variation of a sampled signal, :math:`\\sum_k |x_{k+1} - x_k|`.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        Samples, in any unit ``U``; at least one.
+
+    Returns
+    -------
+    float
+        The total variation [U] (0.0 for one sample). For a rudder angle it is the rudder
+        effort: the total angle the actuator swept.
+
+    >>> total_variation([0.0, 2.0, 1.0, 3.0])
+    5.0
+    """
+    xa = _as_1d("x", x)
+    if xa.size == 0:
+        raise ValueError("x must hold at least one sample")
+    return float(np.sum(np.abs(np.diff(xa))))
+
+
+def rms(t: ArrayLike, x: ArrayLike) -> float:
+    """Root mean square over time, :math:`\\sqrt{\\int x^2 dt / (t_{n-1} - t_0)}`.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times [s], strictly increasing.
+    x : array_like, shape (n,)
+        Samples, in any unit ``U``.
+
+    Returns
+    -------
+    float
+        The RMS [U] (trapezoid); ``|x_0|`` for a single sample.
+
+    >>> round(rms([0.0, 1.0, 2.0], [1.0, 1.0, 1.0]), 12)
+    1.0
+    """
+    ta, xa = _time_and_signal(t, x, "x")
+    if ta.size < 2:
+        return abs(float(xa[0]))
+    return math.sqrt(_trapezoid(ta, xa * xa) / float(ta[-1] - ta[0]))
+
+
+CORE_VARIABLES = ("time", "psi", "psi_ref")
+"""What :func:`metrics` needs at least; everything else is optional."""
+
+_OPTIONAL: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("surge", ("u", "u_ref")),
+    ("rudder", ("delta",)),
+    ("thrust", ("thrust",)),
+    ("prescribed bound", ("rho",)),
+)
 
 
 def metrics(ds: Any) -> dict[str, Any]:
@@ -296,21 +355,30 @@ def metrics(ds: Any) -> dict[str, Any]:
     Parameters
     ----------
     ds : xarray.Dataset
-        A run from the simulator: coordinate ``time`` [s]; variables ``heading_error``,
-        ``psi``, ``psi_ref`` [rad], ``surge_error`` [m/s] (or ``u`` and ``u_ref``),
-        ``delta`` [rad], ``delta_rate`` [rad/s] (optional), ``thrust`` [N], ``rho`` [rad];
-        attributes ``scenario``, ``controller``, ``model``, ``dt_s``, ``duration_s``,
-        ``heading_reference_kind``, ``heading_reference_size_rad``,
+        A run: any Dataset with the core variables ``time`` [s] (coordinate or variable),
+        ``psi`` and ``psi_ref`` [rad]. Used when present: ``heading_error`` [rad] (else
+        ``psi_ref - psi``, wrapped), ``surge_error`` [m/s] or ``u`` and ``u_ref`` [m/s],
+        ``delta`` [rad], ``delta_rate`` [rad/s] (else differences of ``delta``), ``thrust``
+        [N], ``rho`` [rad]; attributes ``scenario``, ``controller``, ``model``, ``dt_s``,
+        ``duration_s``, ``heading_reference_kind``, ``heading_reference_size_rad``,
         ``surge_step_times_s`` and ``surge_step_sizes_ms`` (JSON lists).
 
     Returns
     -------
     dict
         ``{"scenario", "controller", "model", "dt_s", "duration_s", "heading", "surge",
-        "rudder", "thrust", "prescribed_bound"}`` as in the architecture contract, plus the
-        extension keys ``heading["final_abs_error_deg"]`` and ``surge["settling_times_s"]``
-        (settling time of each surge step within its own interval). Floats are plain Python
-        floats rounded to six significant digits; missing quantities are None.
+        "rudder", "thrust", "prescribed_bound"}`` as in the architecture contract
+        (:meth:`RunMetrics.to_dict`), plus the extension keys
+        ``heading["final_abs_error_deg"]``, ``surge["settling_times_s"]`` (settling time of
+        each surge step within its own interval) and the rudder effort
+        ``rudder["total_variation_deg"]`` and ``rudder["rms_rate_deg_s"]``. Floats are plain
+        Python floats rounded to six significant digits; what the Dataset does not allow
+        is None, and one ``UserWarning`` line says what could not be computed and why.
+
+    Raises
+    ------
+    uph.errors.ParameterError
+        If a core variable is missing (one line naming it).
 
     Notes
     -----
@@ -323,74 +391,117 @@ def metrics(ds: Any) -> dict[str, Any]:
     - Surge ITAE and max error in kn; settling of step i within ``[t_i, t_{i+1})`` into 2 % of
       ``|size_i|``; ``settling_time_s`` is the largest, None if any step is unsettled or
       there is no step.
+    - Rudder effort: total variation of ``delta`` over the logged samples [deg] and the RMS
+      of the rudder rate over the run [deg/s].
     - ``max_abs_error_over_rho`` = max |heading_error| / rho (eq 20).
     """
-    attrs = ds.attrs
+    return _metrics(ds).to_dict()
+
+
+def run_metrics(ds: Any) -> RunMetrics:
+    """:func:`metrics` as a :class:`~uph.analysis.runmetrics.RunMetrics` value.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        As for :func:`metrics`.
+
+    Returns
+    -------
+    RunMetrics
+    """
+    return _metrics(ds)
+
+
+def _metrics(ds: Any) -> RunMetrics:
+    from uph.errors import ParameterError
+
+    names = set(getattr(ds, "variables", ())) | set(getattr(ds, "coords", ()))
+    missing_core = [v for v in CORE_VARIABLES if v not in names]
+    if missing_core:
+        raise ParameterError(f"metrics: the Dataset lacks {', '.join(missing_core)} (needs "
+                             f"{', '.join(CORE_VARIABLES)}; see uph.analysis.metrics)")
+    lacking = [f"{what} ({', '.join(v for v in need if v not in names)})"
+               for what, need in _OPTIONAL
+               if not all(v in names for v in need)
+               and not (what == "surge" and "surge_error" in names)]
+    if lacking:
+        import warnings
+
+        warnings.warn("metrics: not computed, the Dataset lacks: " + "; ".join(lacking),
+                      UserWarning, stacklevel=3)
+    attrs = getattr(ds, "attrs", {}) or {}
     t = np.asarray(ds["time"].values, dtype=np.float64)
-    e_psi_rad = np.asarray(ds["heading_error"].values, dtype=np.float64)
-    if "surge_error" in ds:
-        e_u_ms = np.asarray(ds["surge_error"].values, dtype=np.float64)
+    psi = np.asarray(ds["psi"].values, dtype=np.float64)
+    psi_ref = np.asarray(ds["psi_ref"].values, dtype=np.float64)
+    if "heading_error" in names:
+        e_psi_rad = np.asarray(ds["heading_error"].values, dtype=np.float64)
     else:
-        e_u_ms = np.asarray(ds["u_ref"].values - ds["u"].values, dtype=np.float64)
-    delta = np.asarray(ds["delta"].values, dtype=np.float64)
-    rho = np.asarray(ds["rho"].values, dtype=np.float64)
+        e_psi_rad = _wrap(psi_ref - psi)
 
     # Heading
     e_psi_deg = e_psi_rad / DEG
     kind = str(attrs.get("heading_reference_kind", "none"))
     size_rad = float(attrs.get("heading_reference_size_rad", 0.0))
     heading_settling: float | None = None
+    heading_overshoot: float | None = None
     if kind == "step" and size_rad != 0.0:  # the contract: null where there is no step
         heading_settling = settling_time(t, e_psi_rad, SETTLING_FRACTION * abs(size_rad), t0=0.0)
-    heading_overshoot: float | None = None
-    if kind == "step" and size_rad != 0.0:
-        psi = np.asarray(ds["psi"].values, dtype=np.float64)
-        psi_final = float(ds["psi_ref"].values[-1])
-        rel = _wrap(psi - psi_final)  # psi relative to the final reference
+        rel = _wrap(psi - float(psi_ref[-1]))  # psi relative to the final reference
         os_rad = overshoot(t, rel, 0.0, float(rel[0]))
         heading_overshoot = None if os_rad is None else os_rad / DEG
 
     # Surge
-    times_s = _step_list(attrs.get("surge_step_times_s"), "surge_step_times_s")
-    sizes_ms = _step_list(attrs.get("surge_step_sizes_ms"), "surge_step_sizes_ms")
-    if len(times_s) != len(sizes_ms):
-        raise ValueError(
-            f"surge_step_times_s has {len(times_s)} entries but surge_step_sizes_ms "
-            f"has {len(sizes_ms)}"
-        )
-    per_step = _surge_settling(t, e_u_ms, times_s, sizes_ms)
-    surge_settling: float | None = None
-    if per_step and all(s is not None for s in per_step):
-        surge_settling = max(s for s in per_step if s is not None)
+    e_u_ms: FloatArray | None = None
+    if "surge_error" in names:
+        e_u_ms = np.asarray(ds["surge_error"].values, dtype=np.float64)
+    elif "u" in names and "u_ref" in names:
+        e_u_ms = np.asarray(ds["u_ref"].values - ds["u"].values, dtype=np.float64)
+    surge: dict[str, Any] = {}
+    if e_u_ms is not None:
+        times_s = _step_list(attrs.get("surge_step_times_s"), "surge_step_times_s")
+        sizes_ms = _step_list(attrs.get("surge_step_sizes_ms"), "surge_step_sizes_ms")
+        if len(times_s) != len(sizes_ms):
+            raise ValueError(
+                f"surge_step_times_s has {len(times_s)} entries but surge_step_sizes_ms "
+                f"has {len(sizes_ms)}"
+            )
+        per_step = _surge_settling(t, e_u_ms, times_s, sizes_ms)
+        surge_settling: float | None = None
+        if per_step and all(s is not None for s in per_step):
+            surge_settling = max(s for s in per_step if s is not None)
+        surge = {"surge_itae_kn_s": itae(t, e_u_ms / KNOT),
+                 "surge_max_abs_error_kn": max_abs(e_u_ms / KNOT),
+                 "surge_settling_time_s": surge_settling,
+                 "surge_settling_times_s": tuple(per_step)}
 
-    r = _round_sig
-    return {
-        "scenario": str(attrs.get("scenario", "")),
-        "controller": str(attrs.get("controller", "")),
-        "model": str(attrs.get("model", "")),
-        "dt_s": r(float(attrs["dt_s"])) if "dt_s" in attrs else r(float(np.median(np.diff(t)))),
-        "duration_s": r(float(attrs["duration_s"])) if "duration_s" in attrs else r(float(t[-1])),
-        "heading": {
-            "itae_deg_s": r(itae(t, e_psi_deg)),
-            "iae_deg_s": r(iae(t, e_psi_deg)),
-            "max_abs_error_deg": r(max_abs(e_psi_deg)),
-            "settling_time_s": r(heading_settling),
-            "overshoot_deg": r(heading_overshoot),
-            "final_abs_error_deg": r(abs(float(e_psi_deg[-1]))),
-        },
-        "surge": {
-            "itae_kn_s": r(itae(t, e_u_ms / KNOT)),
-            "max_abs_error_kn": r(max_abs(e_u_ms / KNOT)),
-            "settling_time_s": r(surge_settling),
-            "settling_times_s": [r(s) for s in per_step],
-        },
-        "rudder": {
-            "max_abs_deg": r(max_abs(delta) / DEG),
-            "max_rate_deg_s": r(_rudder_rate_max(ds, t, delta) / DEG),
-        },
-        "thrust": {"max_abs_n": r(max_abs(np.asarray(ds["thrust"].values, dtype=np.float64)))},
-        "prescribed_bound": {"max_abs_error_over_rho": r(max_abs(e_psi_rad / rho))},
-    }
+    rudder: dict[str, Any] = {}
+    if "delta" in names:
+        delta = np.asarray(ds["delta"].values, dtype=np.float64)
+        rate = _rudder_rate(ds, t, delta)
+        rudder = {"rudder_max_abs_deg": max_abs(delta) / DEG,
+                  "rudder_max_rate_deg_s": max_abs(rate) / DEG,
+                  "rudder_total_variation_deg": total_variation(delta) / DEG,
+                  "rudder_rms_rate_deg_s": rms(t, rate) / DEG}
+    other: dict[str, Any] = {}
+    if "thrust" in names:
+        other["thrust_max_abs_n"] = max_abs(np.asarray(ds["thrust"].values, dtype=np.float64))
+    if "rho" in names:
+        rho = np.asarray(ds["rho"].values, dtype=np.float64)
+        other["max_abs_error_over_rho"] = max_abs(e_psi_rad / rho)
+
+    dt = float(attrs["dt_s"]) if "dt_s" in attrs else (
+        float(np.median(np.diff(t))) if t.size > 1 else None)
+    return RunMetrics(
+        scenario=str(attrs.get("scenario", "")), controller=str(attrs.get("controller", "")),
+        model=str(attrs.get("model", "")), dt_s=dt,
+        duration_s=float(attrs["duration_s"]) if "duration_s" in attrs else float(t[-1]),
+        heading_itae_deg_s=itae(t, e_psi_deg), heading_iae_deg_s=iae(t, e_psi_deg),
+        heading_max_abs_error_deg=max_abs(e_psi_deg), heading_settling_time_s=heading_settling,
+        heading_overshoot_deg=heading_overshoot,
+        heading_final_abs_error_deg=abs(float(e_psi_deg[-1])),
+        **surge, **rudder, **other,
+    ).rounded(SIGNIFICANT_DIGITS)
 
 
 def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
@@ -406,10 +517,10 @@ def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
     dict
         The same keys as :func:`metrics`. The integrals use the rectangle rule at the
         integration step instead of the trapezoid at the log rate, so values agree to
-        about 0.1 %; the heading overshoot is not accumulated (None).
+        about 0.1 %; the heading overshoot and the rudder effort are not accumulated
+        (None).
     """
     attrs, acc = summary["attrs"], summary["acc"]
-    r = _round_sig
     heading_settling: float | None = None
     if str(attrs.get("heading_reference_kind", "none")) == "step":
         heading_settling = None if acc["heading_ended_out"] else max(acc["heading_last_out"], 0.0)
@@ -418,30 +529,18 @@ def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
     ]
     surge_settling = (max(s for s in per_step if s is not None)
                       if per_step and all(s is not None for s in per_step) else None)
-    return {
-        "scenario": str(attrs.get("scenario", "")),
-        "controller": str(attrs.get("controller", "")),
-        "model": str(attrs.get("model", "")),
-        "dt_s": r(float(attrs["dt_s"])),
-        "duration_s": r(float(attrs["duration_s"])),
-        "heading": {
-            "itae_deg_s": r(acc["itae_heading"] / DEG),
-            "iae_deg_s": r(acc["iae_heading"] / DEG),
-            "max_abs_error_deg": r(acc["max_abs_heading"] / DEG),
-            "settling_time_s": r(heading_settling),
-            "overshoot_deg": None,
-            "final_abs_error_deg": r(acc["final_abs_heading"] / DEG),
-        },
-        "surge": {
-            "itae_kn_s": r(acc["itae_surge"] / KNOT),
-            "max_abs_error_kn": r(acc["max_abs_surge"] / KNOT),
-            "settling_time_s": r(surge_settling),
-            "settling_times_s": [r(s) for s in per_step],
-        },
-        "rudder": {
-            "max_abs_deg": r(acc["max_abs_delta"] / DEG),
-            "max_rate_deg_s": r(acc["max_abs_delta_rate"] / DEG),
-        },
-        "thrust": {"max_abs_n": r(acc["max_abs_thrust"])},
-        "prescribed_bound": {"max_abs_error_over_rho": r(acc["max_abs_over_rho"])},
-    }
+    return RunMetrics(
+        scenario=str(attrs.get("scenario", "")), controller=str(attrs.get("controller", "")),
+        model=str(attrs.get("model", "")), dt_s=float(attrs["dt_s"]),
+        duration_s=float(attrs["duration_s"]),
+        heading_itae_deg_s=acc["itae_heading"] / DEG, heading_iae_deg_s=acc["iae_heading"] / DEG,
+        heading_max_abs_error_deg=acc["max_abs_heading"] / DEG,
+        heading_settling_time_s=heading_settling,
+        heading_final_abs_error_deg=acc["final_abs_heading"] / DEG,
+        surge_itae_kn_s=acc["itae_surge"] / KNOT,
+        surge_max_abs_error_kn=acc["max_abs_surge"] / KNOT,
+        surge_settling_time_s=surge_settling, surge_settling_times_s=tuple(per_step),
+        rudder_max_abs_deg=acc["max_abs_delta"] / DEG,
+        rudder_max_rate_deg_s=acc["max_abs_delta_rate"] / DEG,
+        thrust_max_abs_n=acc["max_abs_thrust"], max_abs_error_over_rho=acc["max_abs_over_rho"],
+    ).rounded(SIGNIFICANT_DIGITS).to_dict()

@@ -38,6 +38,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from uph.analysis.runmetrics import FIELDS, STUDY_COLUMNS
 from uph.errors import ParameterError, SimulationDiverged
 from uph.io import atomic_path
 from uph.progress import Progress
@@ -48,28 +49,11 @@ __all__ = ["CONNECT_TIMEOUT_S", "METRIC_COLUMNS", "STATUSES", "SweepResult", "cl
 
 STATUSES = ("ok", "diverged", "error")
 
-METRIC_COLUMNS: tuple[str, ...] = (
-    "heading_itae_deg_s", "heading_iae_deg_s", "heading_max_abs_error_deg",
-    "heading_settling_time_s", "surge_itae_kn_s", "surge_max_abs_error_kn",
-    "surge_settling_time_s", "rudder_max_abs_deg", "rudder_max_rate_deg_s",
-    "thrust_max_abs_n", "max_abs_error_over_rho",
-)
+METRIC_COLUMNS: tuple[str, ...] = STUDY_COLUMNS
 """Metric columns of ``runs.parquet`` (NaN when the run is not ``ok``, or a settling time
-that was not reached)."""
+that was not reached): the one metrics schema's (:mod:`uph.analysis.runmetrics`)."""
 
-_METRIC_PATHS = {
-    "heading_itae_deg_s": ("heading", "itae_deg_s"),
-    "heading_iae_deg_s": ("heading", "iae_deg_s"),
-    "heading_max_abs_error_deg": ("heading", "max_abs_error_deg"),
-    "heading_settling_time_s": ("heading", "settling_time_s"),
-    "surge_itae_kn_s": ("surge", "itae_kn_s"),
-    "surge_max_abs_error_kn": ("surge", "max_abs_error_kn"),
-    "surge_settling_time_s": ("surge", "settling_time_s"),
-    "rudder_max_abs_deg": ("rudder", "max_abs_deg"),
-    "rudder_max_rate_deg_s": ("rudder", "max_rate_deg_s"),
-    "thrust_max_abs_n": ("thrust", "max_abs_n"),
-    "max_abs_error_over_rho": ("prescribed_bound", "max_abs_error_over_rho"),
-}
+_METRIC_PATHS = {f.column: (f.group, f.key) for f in FIELDS if f.column is not None}
 
 CONNECT_TIMEOUT_S = 5.0
 """How long to try to reach a scheduler named with ``--scheduler``."""
