@@ -163,6 +163,50 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _model_arg(model: str | None) -> str:
+    from uph.sim import MODELS
+
+    if (model or "paper") not in MODELS:
+        raise ParameterError(f"--model '{model}' unknown (allowed: {', '.join(MODELS)})")
+    return model or "paper"
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from uph.compare import compare, parse_controllers
+
+    ids = parse_controllers(args.controllers)
+    overrides = _parse_sets(args.set)
+    out = Path(args.out) if args.out else Path("compare") / args.scenario
+    doc = compare(args.scenario, ids, out, model=_model_arg(args.model), dt=args.dt,
+                  overrides=overrides or None)
+    for r in doc["runs"]:
+        h = r["heading"]
+        if r.get("status") != "ok":
+            print(f"  {r['controller']:<20} {r.get('status')}: {r.get('error', '')}")
+            continue
+        print(f"  {r['controller']:<20} heading ITAE {h['itae_deg_s']:.6g} s*deg, max |e| "
+              f"{h['max_abs_error_deg']:.4g} deg; rudder TV "
+              f"{r['rudder']['total_variation_deg']:.4g} deg, RMS rate "
+              f"{r['rudder']['rms_rate_deg_s']:.4g} deg/s")
+    n_ok = sum(r.get("status") == "ok" for r in doc["runs"])
+    print(f"compare: {len(doc['runs'])} controllers ({n_ok} ok) on {doc['scenario']} / "
+          f"{doc['model']}; wrote {out / 'compare.html'}, {out / 'compare.png'}, "
+          f"{out / 'metrics.json'}")
+    return EXIT_OK
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from uph.report.runplots import check_run_file, plot_run, write_figure
+
+    src = Path(args.run)
+    out = Path(args.out) if args.out else src.with_suffix(".png")
+    _check_output_file(out, ".png")
+    ds = check_run_file(src)
+    write_figure(plot_run(ds), out)
+    print(f"plot: wrote {out}")
+    return EXIT_OK
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from uph.bench import cli_main
 
@@ -208,6 +252,24 @@ def build_parser() -> argparse.ArgumentParser:
     swp.add_argument("--workers", type=_positive_int("--workers"), default=None,
                      help="local worker processes (default: all cores)")
     swp.set_defaults(func=_cmd_sweep)
+
+    cmp_ = sub.add_parser("compare", help="several controllers on the same boat: "
+                          "compare.html, compare.png, metrics.json")
+    cmp_.add_argument("scenario")
+    cmp_.add_argument("--controllers", action="append", required=True, metavar="ID[,ID...]",
+                      help="controller ids (see `uph list`), comma-separated")
+    cmp_.add_argument("--model", default=None, help="paper (default) or physical")
+    cmp_.add_argument("--dt", type=_positive_float("--dt"), default=1e-3, help="RK4 step [s]")
+    cmp_.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                      help="override a parameter of the boat, in the unit `uph list` shows")
+    cmp_.add_argument("--out", default=None,
+                      help="output directory (default: compare/SCENARIO)")
+    cmp_.set_defaults(func=_cmd_compare)
+
+    plot = sub.add_parser("plot", help="heading, error, rudder, surge and path of a run file")
+    plot.add_argument("run", help="a NetCDF run file uph wrote (RUN.nc)")
+    plot.add_argument("--out", default=None, help="PNG to write (default: RUN.png)")
+    plot.set_defaults(func=_cmd_plot)
 
     bench = sub.add_parser("bench", help="speed and memory benchmarks")
     bench.add_argument("--json", action="store_true", help="print the results as JSON")
