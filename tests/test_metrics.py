@@ -459,8 +459,8 @@ def test_metrics_without_a_core_variable_is_one_line():
 
 
 def test_one_schema_for_every_metrics_path():
-    from uph.analysis.runmetrics import FIELDS, STUDY_COLUMNS, UNITS, RunMetrics
     from uph.analysis import metrics_from_summary
+    from uph.analysis.runmetrics import FIELDS, STUDY_COLUMNS, UNITS, RunMetrics
     from uph.sim import simulate_summary
 
     a = metrics(make_dataset())
