@@ -89,19 +89,34 @@ def test_metrics_json_shape(reproduced):
             "predefined-time-heading", "predefined-time-surge"} <= ids
 
 
+GOLDEN_EXTENSIONS = {".rudder.total_variation_deg", ".rudder.rms_rate_deg_s",
+                     ".heading.final_abs_error_deg"}
+"""Leaves added to a run after the golden file was made (rudder effort; a diverged run's
+null final error); every leaf the golden file has is still compared."""
+
+
 def test_golden_metrics(reproduced):
     _, doc = reproduced
     golden = json.loads(GOLDEN.read_text())
-    assert len(doc["runs"]) == len(golden["runs"])
-    for got, want in zip(doc["runs"], golden["runs"], strict=True):
+    paper_runs = [r for r in doc["runs"]
+                  if r["controller"] in (*PAPER_CONTROLLERS, "open-loop")]
+    assert len(paper_runs) == len(golden["runs"])
+    for got, want in zip(paper_runs, golden["runs"], strict=True):
         key = (want["scenario"], want["controller"], want["model"])
         assert (got["scenario"], got["controller"], got["model"]) == key
-        for (path, a), (_, b) in zip(_leaves(got), _leaves(want), strict=True):
+        got_leaves = dict(_leaves(got))
+        want_leaves = dict(_leaves(want))
+        extra = {p for p in set(got_leaves) - set(want_leaves) if not p.startswith(
+            ".surge.settling_times_s[")}
+        assert extra <= GOLDEN_EXTENSIONS, (key, extra)
+        for path, b in want_leaves.items():
+            a = got_leaves[path]
             if isinstance(b, float) and isinstance(a, float):
                 assert a == pytest.approx(b, rel=1e-3, abs=1e-3), (key, path)
             else:
                 assert a == b, (key, path)
-    assert [(c["id"], c["model"], c["status"]) for c in doc["claims"]] == [
+    paper_claims = [c for c in doc["claims"] if not c["id"].startswith("abstract-")]
+    assert [(c["id"], c["model"], c["status"]) for c in paper_claims] == [
         (c["id"], c["model"], c["status"]) for c in golden["claims"]]
 
 
@@ -110,11 +125,29 @@ def test_claims_recomputed_from_the_written_runs(reproduced):
     runs = {}
     for nc in sorted((out / "runs").glob("*.nc")):
         sc, c, m = nc.stem.split("__")
-        with xr.open_dataset(nc, engine="scipy") as ds:
+        with xr.open_dataset(nc) as ds:
             runs[(sc, c, m)] = ds.load()
     per_run = {k: metrics(ds) for k, ds in runs.items()}
     claims = evaluate_claims(per_run, runs, MODELS)
-    assert claims == doc["claims"]
+    paper_claims = [c for c in doc["claims"] if not c["id"].startswith("abstract-")]
+    # The files hold float32 (7 significant digits): statuses equal, numbers within 1e-5.
+    assert [(c["id"], c["model"], c["status"]) for c in claims] == [
+        (c["id"], c["model"], c["status"]) for c in paper_claims]
+    for got, want in zip(claims, paper_claims, strict=True):
+        if want["measured"] is None:
+            assert got["measured"] is None
+        else:
+            assert got["measured"] == pytest.approx(want["measured"], rel=1e-5, abs=1e-9)
+
+
+def test_run_files_are_compressed_within_40_mb(reproduced):
+    pytest.importorskip("h5netcdf", reason="compression needs h5netcdf (a uph dependency)")
+    out, doc = reproduced
+    files = list((out / "runs").glob("*.nc"))
+    total = sum(f.stat().st_size for f in files)
+    assert len(files) == 26 and total <= 40e6, total / 1e6
+    with xr.open_dataset(files[0]) as ds:
+        assert ds.attrs["uph_version"] == uph.__version__ and ds["time"].dtype == np.float64
 
 
 def test_table5_claim_is_the_ratio_of_the_runs(reproduced):
@@ -150,10 +183,20 @@ def test_fitted_gain_reproduces_its_one_number(reproduced):
     assert run["heading"]["max_abs_error_deg"] == pytest.approx(7.02, abs=0.01)
 
 
-def test_deterministic_metrics_json(tmp_path):
+def test_deterministic_metrics_json(tmp_path, capsys):
     a, b = tmp_path / "a", tmp_path / "b"
     for d in (a, b):
         assert main(["reproduce", "--out", str(d), "--model", "paper"]) == 0
+        out, err = capsys.readouterr()
+        # not a terminal: no progress, and exactly one summary line
+        assert err == ""
+        lines = out.strip().splitlines()
+        assert len(lines) == 1 and str(d / "report.html") in lines[0]
+        doc = json.loads((d / "metrics.json").read_text())
+        statuses = [c["status"] for c in doc["claims"]]
+        for status in set(statuses):
+            assert f"{statuses.count(status)} {status}" in lines[0]
+        assert lines[0].startswith(f"reproduce: {len(doc['runs'])} runs")
     assert (a / "metrics.json").read_bytes() == (b / "metrics.json").read_bytes()
     assert (a / "report.html").read_bytes() == (b / "report.html").read_bytes()
 
@@ -175,11 +218,11 @@ def test_interrupted_reproduce_leaves_no_partial_file_and_reruns(tmp_path, monke
     calls = {"n": 0}
     real = rep.write_netcdf
 
-    def flaky(ds, target):
+    def flaky(ds, target, **kw):
         calls["n"] += 1
         if calls["n"] == 3:
             raise KeyboardInterrupt
-        return real(ds, target)
+        return real(ds, target, **kw)
 
     monkeypatch.setattr(rep, "write_netcdf", flaky)
     with pytest.raises(KeyboardInterrupt):
@@ -187,7 +230,7 @@ def test_interrupted_reproduce_leaves_no_partial_file_and_reruns(tmp_path, monke
     leftovers = [p for p in out.rglob("*") if p.is_file()]
     assert len(leftovers) == 2  # the two runs written before the interruption
     for nc in leftovers:
-        with xr.open_dataset(nc, engine="scipy") as ds:
+        with xr.open_dataset(nc) as ds:
             assert ds.sizes["time"] > 0
     monkeypatch.setattr(rep, "write_netcdf", real)
     doc = reproduce(out, models=("paper",), progress=False)
@@ -238,3 +281,97 @@ def test_a_diverged_run_is_reported_not_fatal(tmp_path, monkeypatch):
     assert claim["status"] == "reproduced" and claim["measured"] is None
     assert not (tmp_path / "res" / "runs" / "paper-porpoising__tsmc-2nd__paper.nc").exists()
     assert "diverged" in (tmp_path / "res" / "report.html").read_text()
+
+
+# ------------------------------------------------------------------- beyond the paper
+
+
+def test_beyond_the_paper_waits_for_registered_baselines(reproduced):
+    from uph.reproduce import BASELINES, available_baselines
+
+    _, doc = reproduced
+    assert set(BASELINES) == {"pid", "sta", "tsmc-2nd-dob", "adrc"}
+    info = doc["beyond_the_paper"]
+    assert info["baselines"] == list(available_baselines())
+    assert info["comparators"] == ["pid", "tsmc-2nd-dob"] and info["hybrid"] == "pptsmc-2nd"
+    abstract = [c for c in doc["claims"] if c["id"].startswith("abstract-superior-to-")]
+    assert {(c["id"], c["model"]) for c in abstract} == {
+        (f"abstract-superior-to-{x}", m) for x in ("pid", "tsmc-2nd-dob") for m in MODELS}
+    for c in abstract:
+        if c["id"].removeprefix("abstract-superior-to-") not in info["baselines"]:
+            assert c["status"] == "not-run" and c["measured"] is None
+
+
+def _abstract_status(runs, x, model):
+    """The rule of the abstract's claim, re-derived from metrics.json's runs."""
+    get = {(r["scenario"], r["controller"]): r for r in runs if r["model"] == model}
+    h, b = get[("paper-porpoising", "pptsmc-2nd")], get[("paper-porpoising", x)]
+    r_itae = h["heading"]["itae_deg_s"] / b["heading"]["itae_deg_s"]
+    r_max = h["heading"]["max_abs_error_deg"] / b["heading"]["max_abs_error_deg"]
+    calm = all(get[(sc, "pptsmc-2nd")]["heading"]["itae_deg_s"]
+               <= 1.05 * get[(sc, x)]["heading"]["itae_deg_s"]
+               for sc in ("paper-step", "paper-sine"))
+    if r_itae <= 0.95 and r_max <= 0.95 and calm:
+        return r_itae, "reproduced"
+    return r_itae, "partial" if (r_itae <= 0.95 or r_max <= 0.95) else "not-reproduced"
+
+
+def test_beyond_the_paper_with_stand_in_baselines(tmp_path, monkeypatch):
+    """Built-in laws stand in for the baselines: pid = TSMC_2nd, tsmc-2nd-dob = PTSMC_2nd."""
+    import uph.reproduce as rep
+
+    stand_in = {"pid": "tsmc-2nd", "tsmc-2nd-dob": "ptsmc-2nd"}
+    real = rep.simulate
+
+    def simulate(scenario, controller=None, **kw):
+        ds = real(scenario, controller=stand_in.get(controller, controller), **kw)
+        if controller in stand_in:
+            ds.attrs["controller"] = controller
+        return ds
+
+    monkeypatch.setattr(rep, "simulate", simulate)
+    monkeypatch.setattr(rep, "SENSITIVITY", {})
+    out = tmp_path / "res"
+    doc = reproduce(out, models=("paper",), progress=False, baselines=tuple(stand_in))
+    runs = doc["runs"]
+    assert len(runs) == 13 + 6 and doc["beyond_the_paper"]["baselines"] == ["pid",
+                                                                            "tsmc-2nd-dob"]
+    by = {(r["scenario"], r["controller"]): r for r in runs}
+    for sc in PAPER_SCENARIOS:
+        assert (out / "runs" / f"{sc}__pid__paper.nc").is_file()
+        assert by[(sc, "pid")]["heading"] == by[(sc, "tsmc-2nd")]["heading"]  # same law
+        assert "total_variation_deg" in by[(sc, "pid")]["rudder"]
+    for x in stand_in:
+        claim = next(c for c in doc["claims"] if c["id"] == f"abstract-superior-to-{x}")
+        ratio, status = _abstract_status(runs, x, "paper")
+        assert claim["status"] == status and claim["measured"] == pytest.approx(ratio, rel=1e-5)
+        assert claim["depends_on"] and "<=" in claim["note"]
+    html = (out / "report.html").read_text()
+    assert 'id="beyond"' in html and "abstract-superior-to-pid" in html
+    section = html.split('id="beyond"')[1].split('id="runs"')[0]
+    assert section.count("<code>paper-porpoising</code>") == 3  # hybrid, pid, dob rows
+
+
+def test_abstract_claim_rule_edges():
+    from uph.analysis.claims import abstract_claims
+
+    def run(itae, emax, tv=1.0):
+        return {"heading": {"itae_deg_s": itae, "max_abs_error_deg": emax},
+                "rudder": {"total_variation_deg": tv}}
+
+    def claim(hyb, base, calm=1.0, **over):
+        m = {("paper-porpoising", "pptsmc-2nd", "paper"): hyb,
+             ("paper-porpoising", "pid", "paper"): base}
+        for sc in ("paper-step", "paper-sine"):
+            m[(sc, "pptsmc-2nd", "paper")] = run(calm, 1.0)
+            m[(sc, "pid", "paper")] = run(1.0, 1.0)
+        m.update(over)
+        return abstract_claims(m, ("paper",), ("pid",))[0]
+
+    assert claim(run(0.9, 0.9), run(1.0, 1.0))["status"] == "reproduced"
+    assert claim(run(0.9, 0.9), run(1.0, 1.0), calm=1.1)["status"] == "partial"
+    assert claim(run(0.9, 1.0), run(1.0, 1.0))["status"] == "partial"
+    assert claim(run(1.0, 1.0), run(1.0, 1.0))["status"] == "not-reproduced"
+    assert claim(run(1.0, 1.0), None)["status"] == "reproduced"  # pid diverged
+    assert claim(None, run(1.0, 1.0))["status"] == "not-reproduced"
+    assert abstract_claims({}, ("paper",), ("pid",))[0]["status"] == "not-run"

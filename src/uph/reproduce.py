@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -20,11 +20,14 @@ import xarray as xr
 
 from uph._version import __version__
 from uph.analysis.claims import (
+    ABSTRACT_COMPARATORS,
+    HYBRID,
     NOT_REPRODUCED,
     NOT_RUN,
     PARTIAL,
     REPRODUCED,
     RunKey,
+    abstract_claims,
     evaluate_claims,
 )
 from uph.analysis.metrics import metrics as run_metrics
@@ -36,6 +39,10 @@ from uph.params import Params
 from uph.progress import Progress
 from uph.scenarios.registry import PAPER_SCENARIOS
 from uph.sim.simulate import resolve_params, simulate, step_counts
+
+BASELINES = ("pid", "sta", "tsmc-2nd-dob", "adrc")
+"""Conventional controllers run on the paper scenarios for "Beyond the paper" (those of them
+that are registered: :func:`available_baselines`)."""
 
 ACTUATOR_RUN = ("rudder-step", "open-loop")
 """The actuator test of Fig. 5 (scenario, controller), run for every model."""
@@ -200,15 +207,61 @@ def _docs_href(out: Path) -> str:
     return "docs/model.md"
 
 
+def available_baselines(ids: Sequence[str] = BASELINES) -> tuple[str, ...]:
+    """The ids of ``ids`` that are registered controllers (``uph.control.CONTROLLERS``).
+
+    Parameters
+    ----------
+    ids : sequence of str
+        Candidate ids (default :data:`BASELINES`).
+
+    Returns
+    -------
+    tuple of str
+        Those registered, in the order given.
+    """
+    from uph.control import CONTROLLERS
+
+    return tuple(i for i in ids if i in CONTROLLERS)
+
+
 def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: float = 1e-3,
-              progress: bool | None = None, workers: int | None = None) -> dict[str, Any]:
-    """Run everything, write the contract's files into ``out``, return metrics.json's dict."""
+              progress: bool | None = None, workers: int | None = None,
+              baselines: Sequence[str] | None = None) -> dict[str, Any]:
+    """Run everything, write the contract's files into ``out``, return metrics.json's dict.
+
+    Parameters
+    ----------
+    out : Path
+        Output directory (created if needed).
+    models : tuple of str
+        Model ids.
+    dt : float
+        RK4 step [s].
+    progress : bool or None
+        Progress bar on stderr: None or True on a terminal only, False never.
+    workers : int, optional
+        Threads for the runs (default: every core).
+    baselines : sequence of str, optional
+        Controllers run on the three paper scenarios for the section "Beyond the paper"
+        (default: the registered ones of :data:`BASELINES`).
+
+    Returns
+    -------
+    dict
+        The ``metrics.json`` document: ``uph_version``, ``runs`` (the paper's runs, then the
+        baselines'), ``claims`` (the paper's, then the abstract's), ``sensitivity`` and
+        ``beyond_the_paper`` (``baselines`` run, ``comparators`` of the abstract's claim).
+    """
     from uph.report import build_report, make_figures
 
     step_counts(300.0, dt, 1000.0, 100.0)  # a bad dt is refused before anything is written
+    base = available_baselines() if baselines is None else tuple(baselines)
     prepare_output(out)
     keys = [(s, c, m) for m in models for s in PAPER_SCENARIOS for c in PAPER_CONTROLLERS]
     keys += [(ACTUATOR_RUN[0], ACTUATOR_RUN[1], m) for m in models]
+    keys += [k for k in ((s, b, m) for m in models for s in PAPER_SCENARIOS for b in base)
+             if k not in keys]
     n_sens = sum(len(SENSITIVITY.get(m, ())) for m in models)
     bar = Progress(len(keys) + n_sens + 1, enabled=progress, unit="runs")
     simulate("paper-step", controller="pptsmc-2nd", duration=0.01)  # compile once, up front
@@ -235,9 +288,12 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
         per_run[key] = m
         doc_runs.append(m)
     claims = evaluate_claims(per_run, runs, models)
+    claims += abstract_claims(per_run, models, ABSTRACT_COMPARATORS)
     sens = sensitivity(models, dt, bar)
     doc: dict[str, Any] = {"uph_version": __version__, "runs": doc_runs, "claims": claims,
-                           "sensitivity": sens}
+                           "sensitivity": sens,
+                           "beyond_the_paper": {"hybrid": HYBRID, "baselines": list(base),
+                                                "comparators": list(ABSTRACT_COMPARATORS)}}
     figures: list[Path] = []
     for model in models:
         figures += make_figures(runs, out / "figures", model)

@@ -41,6 +41,9 @@ DEPENDS_ON: dict[str, str] = {
     "predefined-time-surge": "the surge drag left in d_u exceeds c_u3, so sigma_u cannot reach "
     "0 (E-D7, E-E1)",
     "fig10-surge-unchanged": "where D_q acts: it never enters the surge channel in either model",
+    "abstract-superior": "each baseline's tuning rule from the nominal model (docs/model.md, "
+    "baselines; none is tuned to win or lose), the disturbance's size (kappa_c) and the "
+    "rudder effort each law spends (shown in the note; no iso-effort retuning)",
 }
 """For each claim, the reading of the paper its outcome depends on (shown in the report)."""
 
@@ -51,8 +54,12 @@ def _claim(cid: str, paper: float | None, measured: float | None, model: str, st
             "measured": None if measured is None or not math.isfinite(measured)
             else float(f"{measured:.6g}"),
             "model": model, "status": status, "note": note,
-            "depends_on": DEPENDS_ON.get(cid, "")}
+            "depends_on": DEPENDS_ON.get(cid, DEPENDS_ON["abstract-superior"]
+                                         if cid.startswith(ABSTRACT_PREFIX) else "")}
 
+
+ABSTRACT_PREFIX = "abstract-superior-to-"
+"""Id prefix of the abstract's claim, one per conventional controller it is checked against."""
 
 CLEARLY_BETTER = 0.95
 """A ratio at or below this shows the paper's direction (P&PTSMC_2nd better by >= 5 %)."""
@@ -249,3 +256,116 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                         "surge ITAE with / without the disturbance, PTSMC_2nd; within +-10 %. "
                         "Holds by construction: D_q never enters the surge channel"))
     return c
+
+
+# --------------------------------------------------------------------- beyond the paper
+
+HYBRID = "pptsmc-2nd"
+"""The hybrid rejector of the abstract: P&PTSMC_2nd, without a disturbance observer."""
+
+ABSTRACT_COMPARATORS = ("pid", "tsmc-2nd-dob")
+"""The conventional controllers the abstract's claim is checked against: a PID autopilot and
+"conventional robust control with a disturbance observer" (TSMC_2nd + DO)."""
+
+NO_WORSE = 1.05
+"""On the scenarios without the disturbance the hybrid may be at most 5 % worse (ITAE)."""
+
+DISTURBED = "paper-porpoising"
+UNDISTURBED = ("paper-step", "paper-sine")
+
+
+def abstract_claims(metrics: Mapping[RunKey, dict | None], models: tuple[str, ...],
+                    comparators: tuple[str, ...] = ABSTRACT_COMPARATORS
+                    ) -> list[dict[str, Any]]:
+    """The abstract's claim, checked against each conventional controller and model.
+
+    "The hybrid rejector (P&PTSMC_2nd, no disturbance observer) is superior to conventional
+    controllers." Rule, for comparator X and one model:
+
+    - reproduced: on ``paper-porpoising`` (the disturbance of Sec. 4.3) the hybrid's heading
+      ITAE *and* max |e| are at most :data:`CLEARLY_BETTER` (0.95) times X's, and on
+      ``paper-step`` and ``paper-sine`` its heading ITAE is at most :data:`NO_WORSE` (1.05)
+      times X's; also reproduced when X diverges on a scenario where the hybrid does not;
+    - partial: at least one of the two ``paper-porpoising`` ratios is at most 0.95;
+    - not-reproduced: otherwise (or the hybrid diverged where X did not);
+    - not-run: a run of the pair is missing.
+
+    ``measured`` is the ``paper-porpoising`` ITAE ratio hybrid / X.
+
+    Parameters
+    ----------
+    metrics : mapping
+        (scenario, controller, model) -> metrics dict, None if the run diverged (a key that
+        is absent was not run).
+    models : tuple of str
+        Model ids to evaluate.
+    comparators : tuple of str
+        Controller ids to compare against (those that ran).
+
+    Returns
+    -------
+    list of dict
+        Claims in the shape of :func:`evaluate_claims`' (``id`` is
+        ``abstract-superior-to-<X>``).
+    """
+    out: list[dict[str, Any]] = []
+    for model in models:
+        for x in comparators:
+            out.append(_abstract_claim(metrics, model, x))
+    return out
+
+
+def _abstract_claim(metrics: Mapping[RunKey, dict | None], model: str, x: str
+                    ) -> dict[str, Any]:
+    cid = f"{ABSTRACT_PREFIX}{x}"
+    scenarios = (DISTURBED, *UNDISTURBED)
+    keys = [(sc, c, model) for sc in scenarios for c in (HYBRID, x)]
+    if not any(k[1] == x and k[2] == model for k in metrics):
+        return _claim(cid, None, None, model, NOT_RUN,
+                      f"{x} did not run (not a registered controller in this version)")
+    if any(k not in metrics for k in keys):
+        return _claim(cid, None, None, model, NOT_RUN, f"a run of {HYBRID} or {x} is missing")
+    hybrid_lost = [sc for sc in scenarios
+                   if metrics[(sc, HYBRID, model)] is None and metrics[(sc, x, model)] is not None]
+    if hybrid_lost:
+        return _claim(cid, None, None, model, NOT_REPRODUCED,
+                      f"{HYBRID} diverged on {', '.join(hybrid_lost)} where {x} did not")
+    x_lost = [sc for sc in scenarios if metrics[(sc, x, model)] is None]
+    h, b = metrics[(DISTURBED, HYBRID, model)], metrics[(DISTURBED, x, model)]
+    if h is None or b is None:
+        return _claim(cid, None, None, model, REPRODUCED if x_lost else NOT_RUN,
+                      f"{x} diverged on {', '.join(x_lost)}; {HYBRID} did not")
+    r_itae = h["heading"]["itae_deg_s"] / b["heading"]["itae_deg_s"]
+    r_max = h["heading"]["max_abs_error_deg"] / b["heading"]["max_abs_error_deg"]
+    undisturbed = {}
+    for sc in UNDISTURBED:
+        hs, bs = metrics[(sc, HYBRID, model)], metrics[(sc, x, model)]
+        undisturbed[sc] = (math.nan if hs is None or bs is None
+                           else hs["heading"]["itae_deg_s"] / bs["heading"]["itae_deg_s"])
+    effort = _ratio_or_nan(h["rudder"].get("total_variation_deg"),
+                           b["rudder"].get("total_variation_deg"))
+    clear = [r_itae <= CLEARLY_BETTER, r_max <= CLEARLY_BETTER]
+    calm = all(not math.isfinite(v) or v <= NO_WORSE for v in undisturbed.values())
+    if x_lost:
+        status = REPRODUCED
+    elif all(clear) and calm:
+        status = REPRODUCED
+    elif any(clear):
+        status = PARTIAL
+    else:
+        status = NOT_REPRODUCED
+    und = ", ".join(f"{sc} {v:.3g}" for sc, v in undisturbed.items())
+    note = (f"{HYBRID} / {x} on {DISTURBED}: heading ITAE {r_itae:.3g}, max|e| {r_max:.3g} "
+            f"(both <= {CLEARLY_BETTER}), ITAE without the disturbance: {und} (<= {NO_WORSE}); "
+            f"partial if one {DISTURBED} ratio holds. Rudder total variation ratio "
+            f"{effort:.3g} (effort, not in the rule)")
+    if x_lost:
+        note = f"{x} diverged on {', '.join(x_lost)}; " + note
+    return _claim(cid, None, r_itae, model, status, note)
+
+
+def _ratio_or_nan(a: Any, b: Any) -> float:
+    try:
+        return float(a) / float(b)
+    except (TypeError, ValueError, ZeroDivisionError):
+        return math.nan

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import quote
 
+from uph.analysis.claims import ABSTRACT_PREFIX
 from uph.control import PAPER_CONTROLLERS
 from uph.io import write_text
 from uph.report.figures import OPEN_LOOP, RUDDER_SCENARIO, Runs, figure_spec
@@ -156,8 +157,13 @@ def _table5(metrics_doc: Mapping[str, Any], models: Sequence[str]) -> str:
     return table(header, rows, [False, True, True, True, True, True, True], classes) + "\n" + note
 
 
-def _claims(metrics_doc: Mapping[str, Any]) -> str:
-    claims = [c for c in metrics_doc.get("claims") or [] if isinstance(c, Mapping)]
+def _is_abstract(claim: Mapping[str, Any]) -> bool:
+    return str(claim.get("id", "")).startswith(ABSTRACT_PREFIX)
+
+
+def _claims(metrics_doc: Mapping[str, Any], abstract: bool = False) -> str:
+    claims = [c for c in metrics_doc.get("claims") or []
+              if isinstance(c, Mapping) and _is_abstract(c) == abstract]
     if not claims:
         return '<p class="note">No claims were checked.</p>'
     rows = [[f"<code>{esc(c.get('id', ''))}</code>", esc(num(c.get("model"))),
@@ -166,8 +172,58 @@ def _claims(metrics_doc: Mapping[str, Any]) -> str:
              "" if c.get("status") == "reproduced" else esc(c.get("depends_on") or "")]
             for c in claims]
     return table(["id", "model", "paper", "measured", "status", "rule",
-                   "not reproduced? it depends on"], rows,
-                  [False, False, True, True, False, False, False])
+                  "not reproduced? it depends on"], rows,
+                 [False, False, True, True, False, False, False])
+
+
+BEYOND_COLUMNS: tuple[tuple[str, str, str, int], ...] = (
+    ("heading ITAE [s·deg]", "heading", "itae_deg_s", 5),
+    ("max |e| [deg]", "heading", "max_abs_error_deg", 3),
+    ("heading settling [s]", "heading", "settling_time_s", 3),
+    ("rudder total variation [deg]", "rudder", "total_variation_deg", 4),
+    ("RMS rudder rate [deg/s]", "rudder", "rms_rate_deg_s", 3),
+)
+
+
+def _beyond(metrics_doc: Mapping[str, Any]) -> str:
+    """Section "Beyond the paper": the baselines on the paper scenarios, the abstract's claim."""
+    info = metrics_doc.get("beyond_the_paper") or {}
+    hybrid = str(info.get("hybrid", "pptsmc-2nd"))
+    baselines = [str(b) for b in info.get("baselines") or []]
+    intro = ("<p>The abstract claims that the hybrid rejector P&amp;PTSMC_2nd, without a "
+             "disturbance observer, is superior to conventional controllers. Here the "
+             "conventional controllers uph ships (each tuned by a stated rule from the nominal "
+             "model, never to win or lose) run the three paper scenarios, and the claim is "
+             "checked against a PID autopilot and TSMC_2nd with a disturbance observer by the "
+             "rule in each row.</p>")
+    parts = [intro, _claims(metrics_doc, abstract=True)]
+    if not baselines:
+        parts.append('<p class="note">No baseline controller is registered in this version '
+                     "of uph, so none ran; the claims above are not-run.</p>")
+        return "\n".join(parts)
+    wanted = [hybrid, *baselines]
+    runs = [r for r in _runs_list(metrics_doc) if str(r.get("controller")) in wanted
+            and str(r.get("scenario")) in PAPER_SCENARIOS]
+    runs.sort(key=lambda r: (MODEL_ORDER.index(str(r.get("model")))
+                             if r.get("model") in MODEL_ORDER else 99,
+                             PAPER_SCENARIOS.index(str(r.get("scenario"))),
+                             wanted.index(str(r.get("controller")))))
+    rows = []
+    for r in runs:
+        status = str(r.get("status", "ok"))
+        rows.append([f"<code>{esc(r.get('model', ''))}</code>",
+                     f"<code>{esc(r.get('scenario', ''))}</code>",
+                     esc(paper_name(r.get("controller", ""))),
+                     esc(status) if status == "ok" else status_badge(status, r.get("error")),
+                     *(esc(num(_get(r, g, k), d)) for _, g, k, d in BEYOND_COLUMNS)])
+    parts.append(table(["model", "scenario", "controller", "status",
+                        *(esc(h) for h, *_ in BEYOND_COLUMNS)], rows,
+                       [False] * 4 + [True] * len(BEYOND_COLUMNS)))
+    parts.append('<p class="note">Rudder effort: the total angle the rudder swept (total '
+                 "variation) and the RMS of its rate; a controller that wins on error by "
+                 "spending more rudder is not better on the boat. <code>uph compare</code> "
+                 "draws any of these side by side.</p>")
+    return "\n".join(parts)
 
 
 def _figure_model(path: Path, stem: str) -> str:
@@ -281,6 +337,7 @@ def render_report(runs: Runs, metrics_doc: Mapping[str, Any], figures: Sequence[
         ("figures", "Figures", _figures(figures, runs)),
         ("assumptions", "Assumptions", _assumptions(assumptions, docs_href)),
         ("sensitivity", "Sensitivity of Table 5", _sensitivity(sensitivity)),
+        ("beyond", "Beyond the paper: conventional controllers", _beyond(metrics_doc)),
         ("runs", "Per-run metrics", _run_metrics(metrics_doc)),
     ]
     nav = "<nav>" + "".join(f'<a href="#{sid}">{esc(title.split(":")[0])}</a>'
