@@ -279,7 +279,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``uph`` console script."""
+    """Entry point of the ``uph`` console script.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit code: 0 success, 2 bad input, 1 anything else.
+    """
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -31,6 +31,18 @@ def atomic_path(target: str | Path, suffix: str = "") -> Iterator[Path]:
     """Yield a temporary path in ``target``'s directory; on success rename it to ``target``.
 
     On any exception the temporary file is removed and ``target`` is left untouched.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write.
+    suffix : str
+        Suffix of the temporary file (default ``.tmp``).
+
+    Yields
+    ------
+    Path
+        The temporary file to write.
     """
     target = Path(target)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix or ".tmp",
@@ -47,14 +59,40 @@ def atomic_path(target: str | Path, suffix: str = "") -> Iterator[Path]:
 
 
 def write_bytes(target: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``target`` atomically."""
+    """Write ``data`` to ``target`` atomically.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file.
+    data : bytes
+        Its content.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     with atomic_path(target) as tmp:
         tmp.write_bytes(data)
     return Path(target)
 
 
 def write_text(target: str | Path, text: str) -> Path:
-    """Write UTF-8 ``text`` to ``target`` atomically."""
+    """Write UTF-8 ``text`` to ``target`` atomically.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file.
+    text : str
+        Its content.
+
+    Returns
+    -------
+    Path
+        ``target``.
+    """
     return write_bytes(target, text.encode("utf-8"))
 
 

@@ -87,21 +87,45 @@ class Progress:
         self._draw()
 
     def advance(self, n: int = 1, label: str = "") -> None:
-        """Count ``n`` more finished items; ``label`` says what finished last."""
+        """Count ``n`` more finished items.
+
+        Parameters
+        ----------
+        n : int
+            Items finished.
+        label : str
+            What finished last (shown after the bar).
+        """
         with self._lock:
             self.done += int(n)
             self._label = label
             self._draw()
 
     def partial(self, key: object, n: int) -> None:
-        """Group ``key`` (still running) has finished ``n`` of its items."""
+        """Group ``key`` (still running) has finished ``n`` of its items.
+
+        Parameters
+        ----------
+        key : hashable
+            The group (a sweep's chunk number).
+        n : int
+            Items of it finished so far.
+        """
         with self._lock:
             if key not in self._finished:
                 self._running[key] = max(self._running.get(key, 0), int(n))
                 self._draw()
 
     def finish(self, key: object, n: int) -> None:
-        """Group ``key`` is done: all ``n`` of its items."""
+        """Group ``key`` is done: all ``n`` of its items.
+
+        Parameters
+        ----------
+        key : hashable
+            The group.
+        n : int
+            Its items, all finished.
+        """
         with self._lock:
             self._running.pop(key, None)
             self._finished.add(key)

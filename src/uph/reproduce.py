@@ -127,7 +127,13 @@ def summary_line(doc: dict[str, Any], out: Path) -> str:
 
 
 def prepare_output(out: Path) -> None:
-    """Create DIR, DIR/figures and DIR/runs, or raise ParameterError saying why not."""
+    """Create DIR, DIR/figures and DIR/runs, or raise ParameterError saying why not.
+
+    Parameters
+    ----------
+    out : Path
+        The output directory.
+    """
     if out.exists() and not out.is_dir():
         raise ParameterError(f"--out '{out}': exists and is not a directory")
     try:
@@ -152,7 +158,26 @@ def _simulate(key: RunKey, dt: float, overrides: dict | None = None
 def run_all(keys: Iterable[RunKey], dt: float, progress: Progress | None = None,
             workers: int | None = None, overrides: dict | None = None
             ) -> dict[RunKey, tuple[xr.Dataset | None, str]]:
-    """Simulate every key (threads: the compiled loop releases the GIL), in key order."""
+    """Simulate every key (threads: the compiled loop releases the GIL), in key order.
+
+    Parameters
+    ----------
+    keys : iterable of (scenario, controller, model)
+        The runs.
+    dt : float
+        RK4 step [s].
+    progress : Progress, optional
+        Advanced once per finished run.
+    workers : int, optional
+        Threads (default: every core).
+    overrides : dict, optional
+        Parameter overrides for every run.
+
+    Returns
+    -------
+    dict
+        key -> (Dataset or None if it diverged, the divergence message or "").
+    """
     keys = list(keys)
     out: dict[RunKey, tuple[xr.Dataset | None, str]] = {}
     with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
@@ -176,7 +201,22 @@ def _table5_ratios(results: dict[RunKey, tuple[xr.Dataset | None, str]], model: 
 
 def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = None
                 ) -> list[dict[str, Any]]:
-    """How the two Table 5 ratios move when each uncertain completion is varied."""
+    """How the two Table 5 ratios move when each uncertain completion is varied.
+
+    Parameters
+    ----------
+    models : tuple of str
+        Model ids (their rows of :data:`SENSITIVITY`).
+    dt : float
+        RK4 step [s].
+    progress : Progress, optional
+        Advanced once per row.
+
+    Returns
+    -------
+    list of dict
+        Rows ``{"model", "parameter", "value", "nominal", "itae_ratio", "max_error_ratio"}``.
+    """
     rows: list[dict[str, Any]] = []
     for model in models:
         p = resolve_params(model)

@@ -77,7 +77,22 @@ def _ratio_status(measured: float, paper: float, rel: float = RATIO_TOLERANCE) -
 
 def reach_time(ds: xr.Dataset, var: str, fraction: float = 0.01) -> float | None:
     """Time after which |var| stays within ``fraction`` of its initial magnitude (an event
-    tolerance, not exact zero: E-D8); None if it is outside at the end."""
+    tolerance, not exact zero: E-D8); None if it is outside at the end.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run.
+    var : str
+        Variable name (e.g. ``sigma_r``).
+    fraction : float
+        Band as a fraction of ``|var|`` at t = 0.
+
+    Returns
+    -------
+    float or None
+        Time [s].
+    """
     y = np.abs(ds[var].values)
     if y[0] == 0.0:
         return 0.0
@@ -85,7 +100,24 @@ def reach_time(ds: xr.Dataset, var: str, fraction: float = 0.01) -> float | None
 
 
 def rise_time(ds: xr.Dataset, var: str, target: float, fraction: float = 0.98) -> float | None:
-    """First time ``var`` reaches ``fraction`` of ``target`` (linear interpolation)."""
+    """First time ``var`` reaches ``fraction`` of ``target`` (linear interpolation).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run.
+    var : str
+        Variable name (e.g. ``delta``).
+    target : float
+        Final value, in the variable's unit.
+    fraction : float
+        Fraction of ``target`` to reach.
+
+    Returns
+    -------
+    float or None
+        Time [s]; None if never reached.
+    """
     t, y = ds.time.values, ds[var].values
     idx = np.nonzero(y >= fraction * target)[0]
     if not idx.size:
@@ -102,14 +134,44 @@ SINE_BAND_DEG = 0.1
 
 
 def convergence_time(ds: xr.Dataset, band_deg: float, t_end: float) -> float | None:
-    """Settling of the heading error into +-band_deg within [0, t_end) (python-control rule)."""
+    """Settling of the heading error into +-band_deg within [0, t_end) (python-control rule).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run with ``heading_error`` [rad].
+    band_deg : float
+        Half-width of the band [deg].
+    t_end : float
+        End of the window [s], exclusive.
+
+    Returns
+    -------
+    float or None
+        Settling time [s], rounded to 0.1 ms; None if not settled.
+    """
     t, e = ds.time.values, ds.heading_error.values
     st = settling_time(t, e, band_deg * DEG, t0=0.0, t1=t_end)
     return None if st is None else round(st, 4)
 
 
 def tail_max_abs_deg(ds: xr.Dataset, var: str, seconds: float) -> float:
-    """max |var| [deg] over the last ``seconds`` of the run."""
+    """max |var| [deg] over the last ``seconds`` of the run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run.
+    var : str
+        An angle variable [rad].
+    seconds : float
+        Length of the tail [s].
+
+    Returns
+    -------
+    float
+        [deg].
+    """
     t = ds.time.values
     return float(np.abs(ds[var].values[t >= t[-1] - seconds]).max() / DEG)
 
@@ -120,9 +182,18 @@ def evaluate_claims(metrics: Mapping[RunKey, dict | None], runs: Mapping[RunKey,
 
     Parameters
     ----------
-    metrics : mapping (scenario, controller, model) -> metrics dict (None if the run diverged)
-    runs : mapping (scenario, controller, model) -> Dataset (absent if the run diverged)
-    models : model ids to evaluate
+    metrics : mapping
+        (scenario, controller, model) -> metrics dict (None if the run diverged).
+    runs : mapping
+        (scenario, controller, model) -> Dataset (absent if the run diverged).
+    models : tuple of str
+        Model ids to evaluate.
+
+    Returns
+    -------
+    list of dict
+        One claim per id and model: ``id``, ``paper``, ``measured``, ``model``, ``status``,
+        ``note``, ``depends_on``.
     """
     out: list[dict[str, Any]] = []
     for model in models:

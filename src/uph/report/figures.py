@@ -198,12 +198,34 @@ _BY_STEM = {f.stem: f for f in FIGURES}
 
 
 def figure_filename(stem: str, model: str) -> str:
-    """``<stem>-<model>.png``, the file name of figure ``stem`` for ``model``."""
+    """``<stem>-<model>.png``, the file name of figure ``stem`` for ``model``.
+
+    Parameters
+    ----------
+    stem : str
+        The figure's stem (``fig07-step-heading``).
+    model : str
+        Model id.
+
+    Returns
+    -------
+    str
+    """
     return f"{stem}-{model}.png"
 
 
 def figure_spec(path: str | os.PathLike[str]) -> FigureSpec | None:
-    """The spec of a figure file written by :func:`make_figures` (None if not one)."""
+    """The spec of a figure file written by :func:`make_figures` (None if not one).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A file name or path.
+
+    Returns
+    -------
+    FigureSpec or None
+    """
     name = Path(path).name
     if not name.endswith(".png"):
         return None

@@ -328,7 +328,18 @@ def render_report(runs: Runs, metrics_doc: Mapping[str, Any], figures: Sequence[
                   sensitivity: Sequence[Mapping[str, Any]],
                   assumptions: Sequence[tuple[str, str]],
                   docs_href: str = "docs/model.md") -> str:
-    """The report as an HTML string (see :func:`build_report`)."""
+    """The report as an HTML string.
+
+    Parameters
+    ----------
+    runs, metrics_doc, figures, sensitivity, assumptions, docs_href
+        As for :func:`build_report`.
+
+    Returns
+    -------
+    str
+        The page.
+    """
     models = _models(runs, metrics_doc)
     sections = [
         ("table5", "Table 5: ITAE and maximum heading error under the disturbance",

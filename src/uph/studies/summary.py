@@ -195,6 +195,15 @@ def _grid_table(runs: pd.DataFrame, study: Study) -> str:
 def sensitivity(runs: pd.DataFrame, study: Study, metric: str = ITAE) -> pd.DataFrame:
     """Spearman rank correlation of each numeric varied parameter with ``metric``.
 
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        The study's table.
+    study : Study
+        The study.
+    metric : str
+        Metric column (default: the heading ITAE).
+
     Returns
     -------
     pandas.DataFrame
