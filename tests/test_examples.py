@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import runpy
+import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import uph
 from uph.units import DEG
@@ -49,3 +51,27 @@ def test_study_example_is_valid():
 
     study = load_study(EXAMPLES / "study.toml")
     assert study.n_runs == 20 * 4 * 2
+
+
+def _example_scripts() -> list[Path]:
+    return sorted(EXAMPLES.glob("*.py"))
+
+
+def test_there_are_examples():
+    assert _example_scripts()
+
+
+@pytest.mark.parametrize("script", _example_scripts(), ids=lambda p: p.name)
+def test_every_example_runs_as_a_script(script, tmp_path, monkeypatch, capsys):
+    """Each ``examples/*.py`` as ``python examples/X.py`` runs it: no arguments, any directory."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "argv", [str(script)])
+    try:
+        runpy.run_path(str(script), run_name="__main__")
+    except ModuleNotFoundError as exc:  # an optional extra the example is about
+        if exc.name and not exc.name.startswith("uph"):
+            pytest.skip(f"{script.name} needs {exc.name}")
+        raise
+    except SystemExit as exc:
+        assert exc.code in (0, None), f"{script.name} exited with {exc.code}"
+    assert capsys.readouterr().out.strip(), f"{script.name} printed nothing"
