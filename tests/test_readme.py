@@ -164,3 +164,35 @@ def test_every_public_function_names_its_parameters_in_its_docstring():
                 offenders.append(f"{qual}: {', '.join(missing)}")
     assert not offenders, (f"{len(offenders)} public function(s) do not name these parameters "
                            "in a numpy-style 'Parameters' section:\n  " + "\n  ".join(offenders))
+
+
+# ------------------------------------------------------------------- erratum codes
+
+_CODE = re.compile(r"\bE-[A-Z]\d*\b|notes (?:§)?2\.[A-Z]\b")
+
+
+def _defined_codes(model_md: str) -> set[str]:
+    table = model_md.split('<a id="codes"></a>', 1)[1]
+    out: set[str] = set()
+    for line in table.splitlines():
+        if line.startswith("| ") and not line.startswith("| code"):
+            out |= {c.replace("§", "") for c in _CODE.findall(line.split("|")[1])}
+    return out
+
+
+def test_every_erratum_code_cited_is_defined_in_docs_model_md():
+    model_md = (ROOT / "docs" / "model.md").read_text(encoding="utf-8")
+    defined = _defined_codes(model_md)
+    texts = {"docs/model.md": model_md.split('<a id="codes"></a>', 1)[0],
+             "README.md": README.read_text(encoding="utf-8")}
+    texts |= {str(p.relative_to(ROOT)): p.read_text(encoding="utf-8")
+              for p in sorted((ROOT / "src").rglob("*.py"))}
+    cited: dict[str, set[str]] = {}
+    for where, text in texts.items():
+        for code in _CODE.findall(text):
+            code = code.replace("§", "")
+            cited.setdefault(code, set()).add(where)
+    # a range "E-C1 … E-C5" cites the codes between
+    undefined = {c: sorted(w) for c, w in cited.items() if c not in defined}
+    assert not undefined, f"codes cited but not defined in docs/model.md §4: {undefined}"
+    assert {"E-A1", "E-F10", "E-I", "notes 2.K"} <= defined
