@@ -70,7 +70,7 @@ def render_compare(doc: Mapping[str, Any], png: bytes) -> str:
               esc(", ".join(f"{k} = {v}" for k, v in overrides.items()) or "none")),
              ("controllers", esc(", ".join(ids))),
              ("uph", esc(doc.get("uph_version", "")))]
-    setup_html = table(["", ""], [[esc(k), v] for k, v in setup], [False, False])
+    setup_html = table(["setting", "value"], [[esc(k), v] for k, v in setup], [False, False])
     rows = []
     for r, cid in zip(runs, ids, strict=True):
         name = paper_name(cid)

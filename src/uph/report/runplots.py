@@ -51,10 +51,15 @@ def _wrap_deg(x: np.ndarray) -> np.ndarray:
     return (x + 180.0) % 360.0 - 180.0
 
 
+def _core(ds: Any, name: str) -> np.ndarray:
+    """A variable every run has (:data:`REQUIRED`)."""
+    return np.asarray(ds[name].values, dtype=np.float64)
+
+
 def _heading_error(ds: Any) -> np.ndarray:
     e = _values(ds, "heading_error")
     if e is None:
-        e = np.deg2rad(_wrap_deg(np.rad2deg(_values(ds, "psi_ref") - _values(ds, "psi"))))
+        e = np.deg2rad(_wrap_deg(np.rad2deg(_core(ds, "psi_ref") - _core(ds, "psi"))))
     return e
 
 
@@ -63,7 +68,7 @@ def _draw(axes: Sequence[Axes], runs: Mapping[str, Any], palette: Mapping[str, s
     ax_h, ax_e, ax_d, ax_u = axes
     first = next(iter(runs.values()))
     t0 = np.asarray(first["time"].values, dtype=np.float64)
-    ax_h.plot(t0, _values(first, "psi_ref") / DEG, label="reference", zorder=3, **_REF_STYLE)
+    ax_h.plot(t0, _core(first, "psi_ref") / DEG, label="reference", zorder=3, **_REF_STYLE)
     u_ref = _values(first, "u_ref")
     if u_ref is not None:
         ax_u.plot(t0, u_ref / KNOT, label="reference", zorder=3, **_REF_STYLE)
@@ -71,7 +76,7 @@ def _draw(axes: Sequence[Axes], runs: Mapping[str, Any], palette: Mapping[str, s
         t = np.asarray(ds["time"].values, dtype=np.float64)
         style = {"color": palette[label], "label": label,
                  "linestyle": LINESTYLES[i % len(LINESTYLES)]}
-        ax_h.plot(t, _values(ds, "psi") / DEG, **style)
+        ax_h.plot(t, _core(ds, "psi") / DEG, **style)
         ax_e.plot(t, _heading_error(ds) / DEG, **style)
         delta = _values(ds, "delta")
         if delta is not None:
