@@ -100,7 +100,8 @@ def _models(runs: Runs, metrics_doc: Mapping[str, Any]) -> list[str]:
 
 def _summary(runs: Runs, metrics_doc: Mapping[str, Any], models: Sequence[str]) -> str:
     version = metrics_doc.get("uph_version", "unknown")
-    claims = [c for c in metrics_doc.get("claims") or [] if isinstance(c, Mapping)]
+    claims = [c for c in metrics_doc.get("claims") or []
+              if isinstance(c, Mapping) and not _is_abstract(c)]
     counts: dict[str, int] = {}
     for c in claims:
         s = str(c.get("status", "unknown"))
