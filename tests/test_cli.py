@@ -21,7 +21,7 @@ def test_run_writes_a_netcdf(tmp_path, capsys):
     assert main(["run", "paper-step", "--controller", "tsmc-2nd", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "ITAE" in text and "paper-step / tsmc-2nd / paper" in text
-    with xr.open_dataset(out, engine="scipy") as ds:
+    with xr.open_dataset(out) as ds:  # NetCDF-4 (h5netcdf) or NetCDF-3: xarray picks
         assert ds.attrs["controller"] == "tsmc-2nd"
         assert float(ds.time[-1]) == pytest.approx(60.0)
     assert [p.name for p in tmp_path.iterdir()] == ["run.nc"]

@@ -444,8 +444,8 @@ def test_keep_trajectories_writes_every_run(tmp_path: Path) -> None:
     assert len(files) == res.counts["ok"] > 0
     df = _read(out)
     first = df[df["status"] == "ok"].iloc[0]
-    with xr.open_dataset(out / "trajectories" / f"run-{int(first['run_index']):06d}.nc",
-                         engine="scipy") as ds:
+    with xr.open_dataset(out / "trajectories" / f"run-{int(first['run_index']):06d}.nc"
+                         ) as ds:
         assert float(ds.time[-1]) == pytest.approx(study.duration)
         e_max = float(abs(ds.heading_error).max()) * 180.0 / 3.141592653589793
     assert first["heading_max_abs_error_deg"] == pytest.approx(e_max, rel=1e-4)
