@@ -196,3 +196,43 @@ def test_every_erratum_code_cited_is_defined_in_docs_model_md():
     undefined = {c: sorted(w) for c, w in cited.items() if c not in defined}
     assert not undefined, f"codes cited but not defined in docs/model.md §4: {undefined}"
     assert {"E-A1", "E-F10", "E-I", "notes 2.K"} <= defined
+
+
+# ----------------------------------------------------------------- the package root
+
+
+def _fresh(code: str) -> str:
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
+    return subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                          text=True, env=env).stdout
+
+
+def test_import_uph_is_lazy_and_keeps_its_promises():
+    out = _fresh(
+        "import sys, uph\n"
+        "heavy = [m for m in ('dask', 'distributed', 'matplotlib', 'uph.analysis',"
+        " 'uph.report', 'uph.studies') if m in sys.modules]\n"
+        "print(heavy)\n"
+        "print(uph.analysis.metrics.__name__, uph.report.make_figures.__name__,"
+        " uph.studies.__name__, uph.compare.compare.__name__)\n"
+        "print('dask' in sys.modules)\n"
+        "try:\n    uph.nothing\nexcept AttributeError as e:\n    print(e)\n")
+    lines = out.splitlines()
+    assert lines[0] == "[]"
+    assert lines[1] == "metrics make_figures uph.studies compare"
+    assert lines[2] == "False"  # uph.studies names its submodules; Dask only when used
+    assert "has no attribute 'nothing'" in lines[3]
+
+
+def test_no_import_circles_of_issue_11():
+    out = _fresh("import sys, uph.studies.summary\nprint('uph.studies.sweep' in sys.modules)")
+    assert out.strip() == "False"
+    offenders = [str(p.relative_to(ROOT)) for p in (ROOT / "src" / "uph").rglob("*.py")
+                 if p.name != "__init__.py" or p.parent.name != "uph"
+                 if "from uph import __version__" in p.read_text(encoding="utf-8")]
+    assert not offenders  # the version comes from the leaf uph._version

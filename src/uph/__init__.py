@@ -24,10 +24,10 @@ from uph import control, errors, model, params, scenarios, sim, units
 from uph._version import __version__
 from uph.sim import simulate
 
-_LAZY = ("analysis", "report", "studies")
+_LAZY = ("analysis", "compare", "report", "studies")
 """Subpackages imported on first attribute access (``uph.analysis.metrics(ds)``)."""
 
-__all__ = ["__version__", "analysis", "control", "errors", "model", "params", "report",
+__all__ = ["__version__", "analysis", "compare", "control", "errors", "model", "params", "report",
            "scenarios", "sim", "simulate", "studies", "units"]
 
 

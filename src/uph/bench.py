@@ -411,7 +411,7 @@ def run(quick: bool = False) -> dict[str, Any]:
     import numba
     import numpy as np
 
-    from uph import __version__
+    from uph._version import __version__
 
     plan = QUICK if quick else FULL
     r: dict[str, Any] = {

@@ -281,7 +281,7 @@ class Study:
         controllers, samples, seed, vary, grid, duration, dt and the uph version; not of
         ``name`` or ``chunk_size``, which do not change the table.
         """
-        from uph import __version__
+        from uph._version import __version__
 
         params = load(self.model).to_dict()
         doc = {k: v for k, v in self.to_dict().items() if k not in ("name", "chunk_size")}
