@@ -375,3 +375,27 @@ def test_abstract_claim_rule_edges():
     assert claim(run(1.0, 1.0), None)["status"] == "reproduced"  # pid diverged
     assert claim(None, run(1.0, 1.0))["status"] == "not-reproduced"
     assert abstract_claims({}, ("paper",), ("pid",))[0]["status"] == "not-run"
+
+
+def test_progress_only_on_a_terminal():
+    import io
+
+    from uph.progress import Progress
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    tty = Tty()
+    bar = Progress(3, enabled=None, stream=tty)
+    bar.advance(label="paper-step/tsmc-2nd/paper")
+    bar.advance(2, label="report")
+    bar.close()
+    text = tty.getvalue()
+    assert "1/3 runs" in text and "paper-step/tsmc-2nd/paper" in text and "3/3 runs" in text
+    assert text.endswith("\n") and text.count("\n") == 1
+    never = Tty()
+    Progress(3, enabled=False, stream=never).advance()
+    pipe = io.StringIO()
+    Progress(3, enabled=True, stream=pipe).advance()
+    assert never.getvalue() == "" and pipe.getvalue() == ""
