@@ -234,7 +234,8 @@ def test_interrupted_reproduce_leaves_no_partial_file_and_reruns(tmp_path, monke
             assert ds.sizes["time"] > 0
     monkeypatch.setattr(rep, "write_netcdf", real)
     doc = reproduce(out, models=("paper",), progress=False)
-    assert len(list((out / "runs").glob("*.nc"))) == len(doc["runs"])
+    paper_runs = [r for r in doc["runs"] if r["controller"] in (*PAPER_CONTROLLERS, "open-loop")]
+    assert len(list((out / "runs").glob("*.nc"))) == len(paper_runs)
 
 
 def test_out_is_an_existing_file(tmp_path, capsys):
@@ -337,8 +338,9 @@ def test_beyond_the_paper_with_stand_in_baselines(tmp_path, monkeypatch):
     assert len(runs) == 13 + 6 and doc["beyond_the_paper"]["baselines"] == ["pid",
                                                                             "tsmc-2nd-dob"]
     by = {(r["scenario"], r["controller"]): r for r in runs}
+    assert doc["beyond_the_paper"]["runs_written"] is False
     for sc in PAPER_SCENARIOS:
-        assert (out / "runs" / f"{sc}__pid__paper.nc").is_file()
+        assert not (out / "runs" / f"{sc}__pid__paper.nc").exists()  # metrics only
         assert by[(sc, "pid")]["heading"] == by[(sc, "tsmc-2nd")]["heading"]  # same law
         assert "total_variation_deg" in by[(sc, "pid")]["rudder"]
     for x in stand_in:

@@ -267,7 +267,8 @@ def available_baselines(ids: Sequence[str] = BASELINES) -> tuple[str, ...]:
 
 def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: float = 1e-3,
               progress: bool | None = None, workers: int | None = None,
-              baselines: Sequence[str] | None = None) -> dict[str, Any]:
+              baselines: Sequence[str] | None = None,
+              write_baseline_runs: bool = False) -> dict[str, Any]:
     """Run everything, write the contract's files into ``out``, return metrics.json's dict.
 
     Parameters
@@ -285,6 +286,9 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     baselines : sequence of str, optional
         Controllers run on the three paper scenarios for the section "Beyond the paper"
         (default: the registered ones of :data:`BASELINES`).
+    write_baseline_runs : bool
+        Also write the baselines' runs to ``runs/`` (off by default: the paper's 26 runs
+        keep the output within 40 MB; ``uph compare`` draws any baseline run).
 
     Returns
     -------
@@ -320,9 +324,13 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
                              "status": "diverged", "error": err})
             continue
         runs[key] = ds
-        path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
-        write_netcdf(ds, path, single_precision=True)
-        written.add(path.name)
+        if controller in base and controller not in PAPER_CONTROLLERS and (
+                not write_baseline_runs):
+            pass  # metrics only (see write_baseline_runs)
+        else:
+            path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
+            write_netcdf(ds, path, single_precision=True)
+            written.add(path.name)
         m = run_metrics(ds)
         m["status"] = "ok"
         per_run[key] = m
@@ -333,7 +341,8 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     doc: dict[str, Any] = {"uph_version": __version__, "runs": doc_runs, "claims": claims,
                            "sensitivity": sens,
                            "beyond_the_paper": {"hybrid": HYBRID, "baselines": list(base),
-                                                "comparators": list(ABSTRACT_COMPARATORS)}}
+                                                "comparators": list(ABSTRACT_COMPARATORS),
+                                                "runs_written": bool(write_baseline_runs)}}
     figures: list[Path] = []
     for model in models:
         figures += make_figures(runs, out / "figures", model)
