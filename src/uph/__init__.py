@@ -10,7 +10,7 @@ The layers above the simulator are imported on first use (module ``__getattr__``
 ``import uph`` stays fast and Dask stays optional:
 
 >>> sorted(uph.__all__)[:4]
-['__version__', 'analysis', 'control', 'errors']
+['__version__', 'analysis', 'compare', 'control']
 >>> uph.analysis.metrics(ds)["controller"]
 'tsmc-2nd'
 """
