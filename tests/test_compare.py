@@ -110,3 +110,24 @@ def test_bad_out_is_refused(tmp_path):
         compare("paper-step", IDS[:1], blocker, duration=1.0)
     with pytest.raises(ParameterError, match="expected"):
         parse_controllers("")
+
+
+def test_a_diverged_controller_is_a_row_not_a_crash(tmp_path, monkeypatch):
+    import uph.compare as cmp
+    from uph.errors import SimulationDiverged
+
+    real = cmp.simulate
+
+    def simulate(scenario, controller=None, **kw):
+        if controller == "ptsmc-2nd" and kw.get("duration") != 0.01:
+            raise SimulationDiverged("forced for the test at t = 1.000 s", time=1.0)
+        return real(scenario, controller=controller, **kw)
+
+    monkeypatch.setattr(cmp, "simulate", simulate)
+    doc = compare("paper-step", IDS[:2], tmp_path, duration=2.0)
+    assert [r["status"] for r in doc["runs"]] == ["ok", "diverged"]
+    bad = doc["runs"][1]
+    assert bad["heading"]["itae_deg_s"] is None and "forced" in bad["error"]
+    assert set(bad["rudder"]) >= {"total_variation_deg", "rms_rate_deg_s"}
+    html = (tmp_path / "compare.html").read_text()
+    assert "diverged" in html and (tmp_path / "compare.png").is_file()
