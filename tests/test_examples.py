@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import runpy
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -62,3 +63,27 @@ def test_gym_pid_example_steers_onto_the_heading(capsys):
     assert 0.0 < result["itae_deg_s"] < 200.0
     assert result["return"] < 0.0
     assert "ITAE" in capsys.readouterr().out
+
+
+def _example_scripts() -> list[Path]:
+    return sorted(EXAMPLES.glob("*.py"))
+
+
+def test_there_are_examples():
+    assert _example_scripts()
+
+
+@pytest.mark.parametrize("script", _example_scripts(), ids=lambda p: p.name)
+def test_every_example_runs_as_a_script(script, tmp_path, monkeypatch, capsys):
+    """Each ``examples/*.py`` as ``python examples/X.py`` runs it: no arguments, any directory."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "argv", [str(script)])
+    try:
+        runpy.run_path(str(script), run_name="__main__")
+    except ModuleNotFoundError as exc:  # an optional extra the example is about
+        if exc.name and not exc.name.startswith("uph"):
+            pytest.skip(f"{script.name} needs {exc.name}")
+        raise
+    except SystemExit as exc:
+        assert exc.code in (0, None), f"{script.name} exited with {exc.code}"
+    assert capsys.readouterr().out.strip(), f"{script.name} printed nothing"

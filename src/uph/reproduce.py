@@ -11,35 +11,44 @@ from __future__ import annotations
 
 import json
 import os
-import sys
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import xarray as xr
 
-from uph import __version__
-from uph.analysis.claims import RunKey, evaluate_claims
+from uph._version import __version__
+from uph.analysis.claims import (
+    ABSTRACT_COMPARATORS,
+    HYBRID,
+    NOT_REPRODUCED,
+    NOT_RUN,
+    PARTIAL,
+    REPRODUCED,
+    RunKey,
+    abstract_claims,
+    evaluate_claims,
+)
 from uph.analysis.metrics import metrics as run_metrics
+from uph.analysis.runmetrics import RunMetrics
 from uph.control.registry import PAPER_CONTROLLERS
 from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
 from uph.params import Params
+from uph.progress import Progress
 from uph.scenarios.registry import PAPER_SCENARIOS
 from uph.sim.simulate import resolve_params, simulate, step_counts
+
+BASELINES = ("pid", "sta", "tsmc-2nd-dob", "adrc")
+"""Conventional controllers run on the paper scenarios for "Beyond the paper" (those of them
+that are registered: :func:`available_baselines`)."""
 
 ACTUATOR_RUN = ("rudder-step", "open-loop")
 """The actuator test of Fig. 5 (scenario, controller), run for every model."""
 
-EMPTY_METRICS: dict[str, dict[str, None]] = {
-    "heading": dict.fromkeys(("itae_deg_s", "iae_deg_s", "max_abs_error_deg", "settling_time_s",
-                              "overshoot_deg")),
-    "surge": dict.fromkeys(("itae_kn_s", "max_abs_error_kn", "settling_time_s")),
-    "rudder": dict.fromkeys(("max_abs_deg", "max_rate_deg_s")),
-    "thrust": dict.fromkeys(("max_abs_n",)),
-    "prescribed_bound": dict.fromkeys(("max_abs_error_over_rho",)),
-}
+EMPTY_METRICS: dict[str, Any] = {
+    k: v for k, v in RunMetrics().to_dict().items() if isinstance(v, dict)}
 """The metric keys of a run that diverged, all null (metrics.json keeps one shape)."""
 
 
@@ -91,27 +100,40 @@ SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]]
 readings of the paper (values in the parameter files' units; docs/model.md#sensitivity)."""
 
 
-class Progress:
-    """A one-line progress bar on a terminal; silent otherwise."""
+def summary_line(doc: dict[str, Any], out: Path) -> str:
+    """The one line ``uph reproduce`` ends with: runs, claim counts per status, the report.
 
-    def __init__(self, total: int, enabled: bool | None = None, stream: Any = None):
-        self.total, self.done = total, 0
-        self.stream = stream or sys.stderr
-        self.enabled = self.stream.isatty() if enabled is None else enabled
+    Parameters
+    ----------
+    doc : dict
+        The ``metrics.json`` document :func:`reproduce` returns.
+    out : Path
+        The output directory.
 
-    def advance(self, label: str) -> None:
-        """Count one finished item."""
-        self.done += 1
-        if self.enabled:
-            n = 30 * self.done // max(self.total, 1)
-            self.stream.write(f"\r[{'#' * n}{'.' * (30 - n)}] {self.done}/{self.total} {label:<48}")
-            if self.done == self.total:
-                self.stream.write("\n")
-            self.stream.flush()
+    Returns
+    -------
+    str
+        E.g. ``reproduce: 26 runs (26 ok); claims: 14 reproduced, 2 partial, 6
+        not-reproduced; report results/report.html``.
+    """
+    runs = doc.get("runs", [])
+    statuses = [str(r.get("status", "ok")) for r in runs]
+    run_counts = ", ".join(f"{statuses.count(s)} {s}" for s in dict.fromkeys(sorted(statuses)))
+    claims = [str(c.get("status")) for c in doc.get("claims", [])]
+    order = (REPRODUCED, PARTIAL, NOT_REPRODUCED, NOT_RUN)
+    claim_counts = ", ".join(f"{claims.count(s)} {s}" for s in order if s in claims)
+    return (f"reproduce: {len(runs)} runs ({run_counts or 'none'}); claims: "
+            f"{claim_counts or 'none'}; report {out / 'report.html'}")
 
 
 def prepare_output(out: Path) -> None:
-    """Create DIR, DIR/figures and DIR/runs, or raise ParameterError saying why not."""
+    """Create DIR, DIR/figures and DIR/runs, or raise ParameterError saying why not.
+
+    Parameters
+    ----------
+    out : Path
+        The output directory.
+    """
     if out.exists() and not out.is_dir():
         raise ParameterError(f"--out '{out}': exists and is not a directory")
     try:
@@ -136,14 +158,33 @@ def _simulate(key: RunKey, dt: float, overrides: dict | None = None
 def run_all(keys: Iterable[RunKey], dt: float, progress: Progress | None = None,
             workers: int | None = None, overrides: dict | None = None
             ) -> dict[RunKey, tuple[xr.Dataset | None, str]]:
-    """Simulate every key (threads: the compiled loop releases the GIL), in key order."""
+    """Simulate every key (threads: the compiled loop releases the GIL), in key order.
+
+    Parameters
+    ----------
+    keys : iterable of (scenario, controller, model)
+        The runs.
+    dt : float
+        RK4 step [s].
+    progress : Progress, optional
+        Advanced once per finished run.
+    workers : int, optional
+        Threads (default: every core).
+    overrides : dict, optional
+        Parameter overrides for every run.
+
+    Returns
+    -------
+    dict
+        key -> (Dataset or None if it diverged, the divergence message or "").
+    """
     keys = list(keys)
     out: dict[RunKey, tuple[xr.Dataset | None, str]] = {}
     with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
         for key, ds, err in pool.map(lambda k: _simulate(k, dt, overrides), keys):
             out[key] = (ds, err)
             if progress:
-                progress.advance("/".join(key))
+                progress.advance(label="/".join(key))
     return out
 
 
@@ -160,7 +201,22 @@ def _table5_ratios(results: dict[RunKey, tuple[xr.Dataset | None, str]], model: 
 
 def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = None
                 ) -> list[dict[str, Any]]:
-    """How the two Table 5 ratios move when each uncertain completion is varied."""
+    """How the two Table 5 ratios move when each uncertain completion is varied.
+
+    Parameters
+    ----------
+    models : tuple of str
+        Model ids (their rows of :data:`SENSITIVITY`).
+    dt : float
+        RK4 step [s].
+    progress : Progress, optional
+        Advanced once per row.
+
+    Returns
+    -------
+    list of dict
+        Rows ``{"model", "parameter", "value", "nominal", "itae_ratio", "max_error_ratio"}``.
+    """
     rows: list[dict[str, Any]] = []
     for model in models:
         p = resolve_params(model)
@@ -173,7 +229,7 @@ def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = 
                          "nominal": _with_unit(p, key, p.entries[key].value),
                          "itae_ratio": itae, "max_error_ratio": emax})
             if progress:
-                progress.advance(f"sensitivity {model} {key}={value}")
+                progress.advance(label=f"sensitivity {model} {key}={value}")
     return rows
 
 
@@ -191,17 +247,67 @@ def _docs_href(out: Path) -> str:
     return "docs/model.md"
 
 
+def available_baselines(ids: Sequence[str] = BASELINES) -> tuple[str, ...]:
+    """The ids of ``ids`` that are registered controllers (``uph.control.CONTROLLERS``).
+
+    Parameters
+    ----------
+    ids : sequence of str
+        Candidate ids (default :data:`BASELINES`).
+
+    Returns
+    -------
+    tuple of str
+        Those registered, in the order given.
+    """
+    from uph.control import CONTROLLERS
+
+    return tuple(i for i in ids if i in CONTROLLERS)
+
+
 def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: float = 1e-3,
-              progress: bool | None = None, workers: int | None = None) -> dict[str, Any]:
-    """Run everything, write the contract's files into ``out``, return metrics.json's dict."""
+              progress: bool | None = None, workers: int | None = None,
+              baselines: Sequence[str] | None = None,
+              write_baseline_runs: bool = False) -> dict[str, Any]:
+    """Run everything, write the contract's files into ``out``, return metrics.json's dict.
+
+    Parameters
+    ----------
+    out : Path
+        Output directory (created if needed).
+    models : tuple of str
+        Model ids.
+    dt : float
+        RK4 step [s].
+    progress : bool or None
+        Progress bar on stderr: None or True on a terminal only, False never.
+    workers : int, optional
+        Threads for the runs (default: every core).
+    baselines : sequence of str, optional
+        Controllers run on the three paper scenarios for the section "Beyond the paper"
+        (default: the registered ones of :data:`BASELINES`).
+    write_baseline_runs : bool
+        Also write the baselines' runs to ``runs/`` (off by default: the paper's 26 runs
+        keep the output within 40 MB; ``uph compare`` draws any baseline run).
+
+    Returns
+    -------
+    dict
+        The ``metrics.json`` document: ``uph_version``, ``runs`` (the paper's runs, then the
+        baselines'), ``claims`` (the paper's, then the abstract's), ``sensitivity`` and
+        ``beyond_the_paper`` (``baselines`` run, ``comparators`` of the abstract's claim).
+    """
     from uph.report import build_report, make_figures
 
     step_counts(300.0, dt, 1000.0, 100.0)  # a bad dt is refused before anything is written
+    base = available_baselines() if baselines is None else tuple(baselines)
     prepare_output(out)
     keys = [(s, c, m) for m in models for s in PAPER_SCENARIOS for c in PAPER_CONTROLLERS]
     keys += [(ACTUATOR_RUN[0], ACTUATOR_RUN[1], m) for m in models]
+    keys += [k for k in ((s, b, m) for m in models for s in PAPER_SCENARIOS for b in base)
+             if k not in keys]
     n_sens = sum(len(SENSITIVITY.get(m, ())) for m in models)
-    bar = Progress(len(keys) + n_sens + 1, enabled=progress)
+    bar = Progress(len(keys) + n_sens + 1, enabled=progress, unit="runs")
     simulate("paper-step", controller="pptsmc-2nd", duration=0.01)  # compile once, up front
     results = run_all(keys, dt, bar, workers)
 
@@ -218,17 +324,25 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
                              "status": "diverged", "error": err})
             continue
         runs[key] = ds
-        path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
-        write_netcdf(ds, path)
-        written.add(path.name)
+        if controller in base and controller not in PAPER_CONTROLLERS and (
+                not write_baseline_runs):
+            pass  # metrics only (see write_baseline_runs)
+        else:
+            path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
+            write_netcdf(ds, path, single_precision=True)
+            written.add(path.name)
         m = run_metrics(ds)
         m["status"] = "ok"
         per_run[key] = m
         doc_runs.append(m)
     claims = evaluate_claims(per_run, runs, models)
+    claims += abstract_claims(per_run, models, ABSTRACT_COMPARATORS)
     sens = sensitivity(models, dt, bar)
     doc: dict[str, Any] = {"uph_version": __version__, "runs": doc_runs, "claims": claims,
-                           "sensitivity": sens}
+                           "sensitivity": sens,
+                           "beyond_the_paper": {"hybrid": HYBRID, "baselines": list(base),
+                                                "comparators": list(ABSTRACT_COMPARATORS),
+                                                "runs_written": bool(write_baseline_runs)}}
     figures: list[Path] = []
     for model in models:
         figures += make_figures(runs, out / "figures", model)
@@ -243,5 +357,6 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     build_report(runs, doc, figures, sens, list(ASSUMPTIONS), out / "report.html",
                  docs_href=_docs_href(out))
     write_text(out / "metrics.json", json.dumps(doc, indent=2) + "\n")
-    bar.advance("report")
+    bar.advance(label="report")
+    bar.close()
     return doc

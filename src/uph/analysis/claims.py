@@ -41,6 +41,9 @@ DEPENDS_ON: dict[str, str] = {
     "predefined-time-surge": "the surge drag left in d_u exceeds c_u3, so sigma_u cannot reach "
     "0 (E-D7, E-E1)",
     "fig10-surge-unchanged": "where D_q acts: it never enters the surge channel in either model",
+    "abstract-superior": "each baseline's tuning rule from the nominal model (docs/model.md, "
+    "baselines; none is tuned to win or lose), the disturbance's size (kappa_c) and the "
+    "rudder effort each law spends (shown in the note; no iso-effort retuning)",
 }
 """For each claim, the reading of the paper its outcome depends on (shown in the report)."""
 
@@ -51,8 +54,12 @@ def _claim(cid: str, paper: float | None, measured: float | None, model: str, st
             "measured": None if measured is None or not math.isfinite(measured)
             else float(f"{measured:.6g}"),
             "model": model, "status": status, "note": note,
-            "depends_on": DEPENDS_ON.get(cid, "")}
+            "depends_on": DEPENDS_ON.get(cid, DEPENDS_ON["abstract-superior"]
+                                         if cid.startswith(ABSTRACT_PREFIX) else "")}
 
+
+ABSTRACT_PREFIX = "abstract-superior-to-"
+"""Id prefix of the abstract's claim, one per conventional controller it is checked against."""
 
 CLEARLY_BETTER = 0.95
 """A ratio at or below this shows the paper's direction (P&PTSMC_2nd better by >= 5 %)."""
@@ -70,7 +77,22 @@ def _ratio_status(measured: float, paper: float, rel: float = RATIO_TOLERANCE) -
 
 def reach_time(ds: xr.Dataset, var: str, fraction: float = 0.01) -> float | None:
     """Time after which |var| stays within ``fraction`` of its initial magnitude (an event
-    tolerance, not exact zero: E-D8); None if it is outside at the end."""
+    tolerance, not exact zero: E-D8); None if it is outside at the end.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run.
+    var : str
+        Variable name (e.g. ``sigma_r``).
+    fraction : float
+        Band as a fraction of ``|var|`` at t = 0.
+
+    Returns
+    -------
+    float or None
+        Time [s].
+    """
     y = np.abs(ds[var].values)
     if y[0] == 0.0:
         return 0.0
@@ -78,7 +100,24 @@ def reach_time(ds: xr.Dataset, var: str, fraction: float = 0.01) -> float | None
 
 
 def rise_time(ds: xr.Dataset, var: str, target: float, fraction: float = 0.98) -> float | None:
-    """First time ``var`` reaches ``fraction`` of ``target`` (linear interpolation)."""
+    """First time ``var`` reaches ``fraction`` of ``target`` (linear interpolation).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run.
+    var : str
+        Variable name (e.g. ``delta``).
+    target : float
+        Final value, in the variable's unit.
+    fraction : float
+        Fraction of ``target`` to reach.
+
+    Returns
+    -------
+    float or None
+        Time [s]; None if never reached.
+    """
     t, y = ds.time.values, ds[var].values
     idx = np.nonzero(y >= fraction * target)[0]
     if not idx.size:
@@ -95,14 +134,44 @@ SINE_BAND_DEG = 0.1
 
 
 def convergence_time(ds: xr.Dataset, band_deg: float, t_end: float) -> float | None:
-    """Settling of the heading error into +-band_deg within [0, t_end) (python-control rule)."""
+    """Settling of the heading error into +-band_deg within [0, t_end) (python-control rule).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run with ``heading_error`` [rad].
+    band_deg : float
+        Half-width of the band [deg].
+    t_end : float
+        End of the window [s], exclusive.
+
+    Returns
+    -------
+    float or None
+        Settling time [s], rounded to 0.1 ms; None if not settled.
+    """
     t, e = ds.time.values, ds.heading_error.values
     st = settling_time(t, e, band_deg * DEG, t0=0.0, t1=t_end)
     return None if st is None else round(st, 4)
 
 
 def tail_max_abs_deg(ds: xr.Dataset, var: str, seconds: float) -> float:
-    """max |var| [deg] over the last ``seconds`` of the run."""
+    """max |var| [deg] over the last ``seconds`` of the run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run.
+    var : str
+        An angle variable [rad].
+    seconds : float
+        Length of the tail [s].
+
+    Returns
+    -------
+    float
+        [deg].
+    """
     t = ds.time.values
     return float(np.abs(ds[var].values[t >= t[-1] - seconds]).max() / DEG)
 
@@ -113,9 +182,18 @@ def evaluate_claims(metrics: Mapping[RunKey, dict | None], runs: Mapping[RunKey,
 
     Parameters
     ----------
-    metrics : mapping (scenario, controller, model) -> metrics dict (None if the run diverged)
-    runs : mapping (scenario, controller, model) -> Dataset (absent if the run diverged)
-    models : model ids to evaluate
+    metrics : mapping
+        (scenario, controller, model) -> metrics dict (None if the run diverged).
+    runs : mapping
+        (scenario, controller, model) -> Dataset (absent if the run diverged).
+    models : tuple of str
+        Model ids to evaluate.
+
+    Returns
+    -------
+    list of dict
+        One claim per id and model: ``id``, ``paper``, ``measured``, ``model``, ``status``,
+        ``note``, ``depends_on``.
     """
     out: list[dict[str, Any]] = []
     for model in models:
@@ -249,3 +327,116 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                         "surge ITAE with / without the disturbance, PTSMC_2nd; within +-10 %. "
                         "Holds by construction: D_q never enters the surge channel"))
     return c
+
+
+# --------------------------------------------------------------------- beyond the paper
+
+HYBRID = "pptsmc-2nd"
+"""The hybrid rejector of the abstract: P&PTSMC_2nd, without a disturbance observer."""
+
+ABSTRACT_COMPARATORS = ("pid", "tsmc-2nd-dob")
+"""The conventional controllers the abstract's claim is checked against: a PID autopilot and
+"conventional robust control with a disturbance observer" (TSMC_2nd + DO)."""
+
+NO_WORSE = 1.05
+"""On the scenarios without the disturbance the hybrid may be at most 5 % worse (ITAE)."""
+
+DISTURBED = "paper-porpoising"
+UNDISTURBED = ("paper-step", "paper-sine")
+
+
+def abstract_claims(metrics: Mapping[RunKey, dict | None], models: tuple[str, ...],
+                    comparators: tuple[str, ...] = ABSTRACT_COMPARATORS
+                    ) -> list[dict[str, Any]]:
+    """The abstract's claim, checked against each conventional controller and model.
+
+    "The hybrid rejector (P&PTSMC_2nd, no disturbance observer) is superior to conventional
+    controllers." Rule, for comparator X and one model:
+
+    - reproduced: on ``paper-porpoising`` (the disturbance of Sec. 4.3) the hybrid's heading
+      ITAE *and* max |e| are at most :data:`CLEARLY_BETTER` (0.95) times X's, and on
+      ``paper-step`` and ``paper-sine`` its heading ITAE is at most :data:`NO_WORSE` (1.05)
+      times X's; also reproduced when X diverges on a scenario where the hybrid does not;
+    - partial: at least one of the two ``paper-porpoising`` ratios is at most 0.95;
+    - not-reproduced: otherwise (or the hybrid diverged where X did not);
+    - not-run: a run of the pair is missing.
+
+    ``measured`` is the ``paper-porpoising`` ITAE ratio hybrid / X.
+
+    Parameters
+    ----------
+    metrics : mapping
+        (scenario, controller, model) -> metrics dict, None if the run diverged (a key that
+        is absent was not run).
+    models : tuple of str
+        Model ids to evaluate.
+    comparators : tuple of str
+        Controller ids to compare against (those that ran).
+
+    Returns
+    -------
+    list of dict
+        Claims in the shape of :func:`evaluate_claims`' (``id`` is
+        ``abstract-superior-to-<X>``).
+    """
+    out: list[dict[str, Any]] = []
+    for model in models:
+        for x in comparators:
+            out.append(_abstract_claim(metrics, model, x))
+    return out
+
+
+def _abstract_claim(metrics: Mapping[RunKey, dict | None], model: str, x: str
+                    ) -> dict[str, Any]:
+    cid = f"{ABSTRACT_PREFIX}{x}"
+    scenarios = (DISTURBED, *UNDISTURBED)
+    keys = [(sc, c, model) for sc in scenarios for c in (HYBRID, x)]
+    if not any(k[1] == x and k[2] == model for k in metrics):
+        return _claim(cid, None, None, model, NOT_RUN,
+                      f"{x} did not run (not a registered controller in this version)")
+    if any(k not in metrics for k in keys):
+        return _claim(cid, None, None, model, NOT_RUN, f"a run of {HYBRID} or {x} is missing")
+    hybrid_lost = [sc for sc in scenarios
+                   if metrics[(sc, HYBRID, model)] is None and metrics[(sc, x, model)] is not None]
+    if hybrid_lost:
+        return _claim(cid, None, None, model, NOT_REPRODUCED,
+                      f"{HYBRID} diverged on {', '.join(hybrid_lost)} where {x} did not")
+    x_lost = [sc for sc in scenarios if metrics[(sc, x, model)] is None]
+    h, b = metrics[(DISTURBED, HYBRID, model)], metrics[(DISTURBED, x, model)]
+    if h is None or b is None:
+        return _claim(cid, None, None, model, REPRODUCED if x_lost else NOT_RUN,
+                      f"{x} diverged on {', '.join(x_lost)}; {HYBRID} did not")
+    r_itae = h["heading"]["itae_deg_s"] / b["heading"]["itae_deg_s"]
+    r_max = h["heading"]["max_abs_error_deg"] / b["heading"]["max_abs_error_deg"]
+    undisturbed = {}
+    for sc in UNDISTURBED:
+        hs, bs = metrics[(sc, HYBRID, model)], metrics[(sc, x, model)]
+        undisturbed[sc] = (math.nan if hs is None or bs is None
+                           else hs["heading"]["itae_deg_s"] / bs["heading"]["itae_deg_s"])
+    effort = _ratio_or_nan(h["rudder"].get("total_variation_deg"),
+                           b["rudder"].get("total_variation_deg"))
+    clear = [r_itae <= CLEARLY_BETTER, r_max <= CLEARLY_BETTER]
+    calm = all(not math.isfinite(v) or v <= NO_WORSE for v in undisturbed.values())
+    if x_lost:
+        status = REPRODUCED
+    elif all(clear) and calm:
+        status = REPRODUCED
+    elif any(clear):
+        status = PARTIAL
+    else:
+        status = NOT_REPRODUCED
+    und = ", ".join(f"{sc} {v:.3g}" for sc, v in undisturbed.items())
+    note = (f"{HYBRID} / {x} on {DISTURBED}: heading ITAE {r_itae:.3g}, max|e| {r_max:.3g} "
+            f"(both <= {CLEARLY_BETTER}), ITAE without the disturbance: {und} (<= {NO_WORSE}); "
+            f"partial if one {DISTURBED} ratio holds. Rudder total variation ratio "
+            f"{effort:.3g} (effort, not in the rule)")
+    if x_lost:
+        note = f"{x} diverged on {', '.join(x_lost)}; " + note
+    return _claim(cid, None, r_itae, model, status, note)
+
+
+def _ratio_or_nan(a: Any, b: Any) -> float:
+    try:
+        return float(a) / float(b)
+    except (TypeError, ValueError, ZeroDivisionError):
+        return math.nan
