@@ -48,3 +48,5 @@ __all__ = [
     "make",
     "register",
 ]
+
+from uph.control import baselines  # noqa: E402,F401  (registers the baseline ids; imported last)

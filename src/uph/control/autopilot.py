@@ -17,7 +17,6 @@ Array layouts (float64):
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
@@ -34,7 +33,7 @@ from uph.control.heading import (
     second_order_surface,
 )
 from uph.control.surge import surge_coupling, surge_integrand, surge_law
-from uph.control.terms import funnel
+from uph.control.terms import funnel, wrap_angle
 from uph.jit import kernel
 from uph.model.kinematics import heading_rate
 
@@ -110,14 +109,6 @@ class ControllerConstants(NamedTuple):
     schedule_t: np.ndarray
     schedule_thrust: np.ndarray
     schedule_rudder: np.ndarray
-
-
-@kernel
-def wrap_angle(a: float) -> float:
-    """Wrap an angle into (-pi, pi] (E-F3)."""
-    two_pi = 2.0 * math.pi
-    w = a - two_pi * math.floor((a + math.pi) / two_pi)
-    return math.pi if w == -math.pi else w
 
 
 @kernel

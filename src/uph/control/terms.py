@@ -96,3 +96,11 @@ def normalised_error(e: float, rho: float, zeta_max: float) -> float:
 def funnel_transform(zeta: float, kappa: float) -> float:
     """Lambda = tan(kappa zeta), eq (23), 0 < kappa < pi/2 (kappa = 50 deg, E-D4). Signed."""
     return math.tan(kappa * zeta)
+
+
+@kernel
+def wrap_angle(a: float) -> float:
+    """Wrap an angle into (-pi, pi] (E-F3)."""
+    two_pi = 2.0 * math.pi
+    w = a - two_pi * math.floor((a + math.pi) / two_pi)
+    return math.pi if w == -math.pi else w

@@ -1,0 +1,132 @@
+"""``tsmc-2nd-dob``: the paper's TSMC_2nd (60) plus a disturbance observer (brief Sec. 3).
+
+A clean ablation of ``tsmc-2nd``: the same surface (47), exponents, reaching law and gains
+(``controller.*`` of the parameter set, through the functions of :mod:`uph.control.heading`),
+with two changes, both from the shared yaw ESO (:mod:`uph.control.baselines.common`):
+
+- e'' = psi_d'' - psi^'' with psi^'' = -a psi' + b sin(delta) + x2^ (the built-in
+  differentiates psi' backwards);
+- the jerk drift F_r of (45) gets the observer's terms: F_r = -(b/t_d) delta - a psi^'' + x3^,
+  x3^ -> d'/I_z, so the disturbance the paper leaves to the switching term is compensated::
+
+    u_r = t_d / b (u_req(F_r) + u_rrob),     sigma' = -c_r1 s - c_r2 sig^1/2(s) - u_rrob
+                                                     + (d' - d'^)/I_z.
+
+Observer bandwidth w_o = observer_ratio x kappa / t_d (5 x 0.5/t_d by default: >= 5 w_c and
+>= 3x the paper-sine's 0.157 rad/s). The reaching gains are the paper's, not resized for the
+observer error (the ablation keeps everything but the observer).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from uph.control.baselines.common import (
+    C_DMAX,
+    C_IZ,
+    C_NR,
+    C_TD,
+    COMMON_DIAG,
+    DEFAULT_KAPPA,
+    DEFAULT_OBSERVER_RATIO,
+    N_COMMON,
+    N_DIAG_COMMON,
+    N_ESO,
+    N_STATE_COMMON,
+    S_INTEGRAL,
+    bandwidth,
+    common_constants,
+    measured_heading_rate,
+    positive,
+    rudder_gain,
+    store_common,
+    surge_command,
+    tick_interval,
+    yaw_eso_estimate,
+    yaw_eso_gains,
+    yaw_eso_store,
+)
+from uph.control.heading import (
+    lag_drift,
+    robust_term,
+    second_order_equivalent,
+    second_order_surface,
+)
+from uph.control.protocol import CompiledController
+from uph.control.terms import wrap_angle
+from uph.jit import kernel
+from uph.params.sets import Params
+
+(K_CR1, K_CR2, K_CR3, K_KR1, K_KR2, K_EPSR, K_A1, K_A2, K_EPS0, K_L1, K_L2,
+ K_L3) = range(N_COMMON, N_COMMON + 12)
+N_CONST = N_COMMON + 12
+S_ESO = N_STATE_COMMON
+N_STATE = S_ESO + N_ESO
+DIAG_NAMES = (*COMMON_DIAG, "sigma_r", "u_req", "u_rrob", "d_hat", "d_dot_hat")
+"""Shared diagnostics, then sigma_r [rad/s^2], the law's terms [rad/s^3], and the ESO's
+d^/I_z [rad/s^2] and d'^/I_z [rad/s^3]."""
+D_SIGMA, D_UREQ, D_URROB, D_DHAT, D_DDHAT = range(N_DIAG_COMMON, N_DIAG_COMMON + 5)
+
+
+@kernel
+def tsmc_dob_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
+                    cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
+    """One tick of ``tsmc-2nd-dob`` (kernel signature of
+    :class:`uph.control.CompiledController`)."""
+    t = meas[0]
+    h = tick_interval(c, state, t)
+    thrust, P_u, e_u, sigma_u, integrand = surge_command(c, state[S_INTEGRAL], meas, ref[0],
+                                                         ref[1])
+    rate = measured_heading_rate(meas)
+    delta = meas[13]
+    a = c[C_NR] / c[C_IZ]
+    b = rudder_gain(c, P_u)
+    r_hat, x2, x3 = yaw_eso_estimate(state, S_ESO, rate, a, c[K_L1], c[K_L2], c[K_L3], h)
+    psi_ddot = -a * rate + b * math.sin(delta) + x2
+    e = wrap_angle(ref[2] - meas[6])
+    de = ref[3] - rate
+    dde = ref[4] - psi_ddot
+    sigma = second_order_surface(e, de, dde, c[K_KR1], c[K_KR2], c[K_A1], c[K_A2], c[K_EPS0])
+    F_r = lag_drift(delta, b, c[C_TD]) - a * psi_ddot + x3
+    u_req = second_order_equivalent(sigma, e, de, dde, ref[5], F_r, c[K_CR1], c[K_CR2],
+                                    c[K_KR1], c[K_KR2], c[K_A1], c[K_A2], c[K_EPS0])
+    u_rrob = robust_term(sigma, c[K_CR3], c[K_EPSR])
+    rudder = c[C_TD] / b * (u_req + u_rrob)
+
+    cmd[0] = thrust
+    cmd[1] = min(max(rudder, -c[C_DMAX]), c[C_DMAX])
+    yaw_eso_store(new_state, S_ESO, r_hat, x2, x3, rate, delta, b)
+    store_common(new_state, diag, state[S_INTEGRAL] + h * integrand, t, e_u, sigma_u, e, de,
+                 dde, P_u)
+    diag[D_SIGMA] = sigma
+    diag[D_UREQ] = u_req
+    diag[D_URROB] = u_rrob
+    diag[D_DHAT] = x2
+    diag[D_DDHAT] = x3
+
+
+def make_tsmc_dob(p: Params, *, kappa: float = DEFAULT_KAPPA,
+                  observer_ratio: float = DEFAULT_OBSERVER_RATIO,
+                  rate_hz: float | None = None) -> CompiledController:
+    """``tsmc-2nd-dob`` from the nominal parameters ``p`` (module docstring).
+
+    Parameters
+    ----------
+    p : Params
+        Nominal parameters; the law's gains are ``p.controller`` (as ``tsmc-2nd``'s).
+    kappa : float
+        Sets the observer's reference bandwidth w_c = kappa / t_d (default 0.5).
+    observer_ratio : float
+        w_o = observer_ratio w_c (default 5).
+    rate_hz : float, optional
+        Tick rate; ``controller.rate_hz`` of ``p`` if None.
+    """
+    omega_o = positive("observer_ratio", observer_ratio) * bandwidth(p, kappa)
+    g = p.controller
+    constants = [*common_constants(p, False), g.c_r1, g.c_r2, g.c_r3, g.k_r1, g.k_r2, g.eps_r,
+                 g.alpha_1, g.alpha_2, g.eps0, *yaw_eso_gains(omega_o)]
+    assert len(constants) == N_CONST
+    return CompiledController("tsmc-2nd-dob", tsmc_dob_kernel, constants, np.zeros(N_STATE),
+                              DIAG_NAMES, rate_hz)
