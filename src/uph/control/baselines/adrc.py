@@ -5,10 +5,14 @@ Channel psi''' = -a psi'' + b cos(delta) delta' + f, f the total disturbance. A 
 the measured heading (eps = wrap(psi - z_1)), forward Euler at the tick::
 
     z_1' = z_2 + l_1 eps,  z_2' = z_3 + l_2 eps,  z_3' = z_4 + phi + l_3 eps,  z_4' = l_4 eps
-    phi = -a z_3 + b cos(delta) delta'_applied
+    phi = -a z_3 + d/dt [b sin(delta)]
 
-with delta'_applied the actuator's response to the command actually sent (the plant's own
-rudder model from the measured delta: no observer windup). The gains place the error poles at
+where the input term b sin(delta) is the one actually applied, rebuilt from the measured
+delta and the thrust of each tick: over a tick z_3 takes its exact increment
+b_k sin(delta_k) - b_(k-1) sin(delta_(k-1)) (no observer windup at the rudder limits). The
+brief's b cos(delta) delta'_applied is this increment without the thrust's change; with the
+paper's surge steps (thrust 100 -> 1500 N within a tick while delta holds about 1 deg) the
+missing b' sin(delta) term is a jerk impulse of tens of rad/s^2 that the ESO cannot follow. The gains place the error poles at
 (s + w_o)^4 exactly with the -a z_3 term: l_1 = 4 w_o - a, l_2 = 6 w_o^2 - a l_1,
 l_3 = 4 w_o^3 - a l_2, l_4 = w_o^4 (the brief's 4 w_o, 6 w_o^2, 4 w_o^3, w_o^4 are these at
 a = 0). Control::
@@ -40,7 +44,6 @@ from uph.control.baselines.common import (
     N_STATE_COMMON,
     S_INTEGRAL,
     S_STARTED,
-    applied_rudder_rate,
     bandwidth,
     common_constants,
     effective_yaw_inertia,
@@ -59,8 +62,7 @@ from uph.params.sets import Params
 K_WC, K_L1, K_L2, K_L3, K_L4 = range(N_COMMON, N_COMMON + 5)
 N_CONST = N_COMMON + 5
 S_Z1, S_Z2, S_Z3, S_Z4, S_PSI, S_G = range(N_STATE_COMMON, N_STATE_COMMON + 6)
-"""State: z_1..z_4 and the heading and the input term b cos(delta) delta'_applied held over
-the coming step."""
+"""State: z_1..z_4, the heading and the input term b sin(delta) of the previous tick."""
 N_STATE = N_STATE_COMMON + 6
 DIAG_NAMES = (*COMMON_DIAG, "z_1", "z_4", "u_0")
 """Shared diagnostics, then the ESO's heading [rad] and total jerk disturbance [rad/s^3],
@@ -112,7 +114,7 @@ def adrc_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndar
         eps = wrap_angle(state[S_PSI] - z1)
         n1 = wrap_angle(z1 + h * (z2 + c[K_L1] * eps))
         n2 = z2 + h * (z3 + c[K_L2] * eps)
-        n3 = z3 + h * (z4 - a * z3 + state[S_G] + c[K_L3] * eps)
+        n3 = z3 + h * (z4 - a * z3 + c[K_L3] * eps) + (b * math.sin(delta) - state[S_G])
         n4 = z4 + h * c[K_L4] * eps
         z1, z2, z3, z4 = n1, n2, n3, n4
     else:
@@ -122,14 +124,13 @@ def adrc_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndar
           + 3.0 * wc * (ref[4] - z3) + ref[5])
     u_r = lag_inversion(u0 - z4, delta, z3, a, b, c[C_TD])
     u_r = min(max(u_r, -c[C_DMAX]), c[C_DMAX])
-    g = b * math.cos(delta) * applied_rudder_rate(c, u_r, delta)
     e = wrap_angle(ref[2] - psi)
 
     cmd[0] = thrust
     cmd[1] = u_r
     new_state[S_Z1], new_state[S_Z2], new_state[S_Z3], new_state[S_Z4] = z1, z2, z3, z4
     new_state[S_PSI] = psi
-    new_state[S_G] = g
+    new_state[S_G] = b * math.sin(delta)
     store_common(new_state, diag, state[S_INTEGRAL] + h * integrand, t, e_u, sigma_u, e,
                  ref[3] - z2, ref[4] - z3, P_u)
     diag[D_Z1] = z1
