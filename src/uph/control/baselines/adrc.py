@@ -12,10 +12,10 @@ delta and the thrust of each tick: over a tick z_3 takes its exact increment
 b_k sin(delta_k) - b_(k-1) sin(delta_(k-1)) (no observer windup at the rudder limits). The
 brief's b cos(delta) delta'_applied is this increment without the thrust's change; with the
 paper's surge steps (thrust 100 -> 1500 N within a tick while delta holds about 1 deg) the
-missing b' sin(delta) term is a jerk impulse of tens of rad/s^2 that the ESO cannot follow. The gains place the error poles at
-(s + w_o)^4 exactly with the -a z_3 term: l_1 = 4 w_o - a, l_2 = 6 w_o^2 - a l_1,
-l_3 = 4 w_o^3 - a l_2, l_4 = w_o^4 (the brief's 4 w_o, 6 w_o^2, 4 w_o^3, w_o^4 are these at
-a = 0). Control::
+missing b' sin(delta) term is a jerk impulse of tens of rad/s^2 that the ESO cannot follow.
+The gains place the error poles at (s + w_o)^4 exactly with the -a z_3 term:
+l_1 = 4 w_o - a, l_2 = 6 w_o^2 - a l_1, l_3 = 4 w_o^3 - a l_2, l_4 = w_o^4 (the brief's
+4 w_o, 6 w_o^2, 4 w_o^3, w_o^4 are these at a = 0). Control::
 
     u_0 = w_c^3 wrap(psi_d - z_1) + 3 w_c^2 (psi_d' - z_2) + 3 w_c (psi_d'' - z_3) + psi_d'''
     u_r = U(u_0 - z_4)       (lag inversion with psi'' = z_3)
@@ -159,7 +159,7 @@ def make_adrc(p: Params, *, kappa: float = DEFAULT_KAPPA,
     omega_c = bandwidth(p, kappa)
     omega_o = positive("observer_ratio", observer_ratio) * omega_c
     a = p.damping.D_66 / effective_yaw_inertia(p)
-    constants = [*common_constants(p, surge_pt), omega_c, *adrc_eso_gains(omega_o, a)]
+    constants = np.array([*common_constants(p, surge_pt), omega_c, *adrc_eso_gains(omega_o, a)])
     assert len(constants) == N_CONST
     return CompiledController("adrc", adrc_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,
                               rate_hz)

@@ -172,7 +172,7 @@ def make_pid(p: Params, *, kappa: float = DEFAULT_KAPPA, zeta: float = 1.0,
     positive("zeta", zeta)
     positive("alpha", alpha, 0.0, 1.0 + 1e-12)
     g = pid_gains(effective_yaw_inertia(p), p.damping.D_66, omega_n, zeta, ki_rule)
-    constants = [*common_constants(p, surge_pt), g.K_p, g.K_d, g.K_i, alpha]
+    constants = np.array([*common_constants(p, surge_pt), g.K_p, g.K_d, g.K_i, alpha])
     assert len(constants) == N_CONST
     return CompiledController("pid", pid_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,
                               rate_hz)

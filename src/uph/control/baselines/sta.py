@@ -169,8 +169,8 @@ def make_sta(p: Params, *, kappa: float = DEFAULT_KAPPA,
     omega_o = positive("observer_ratio", observer_ratio) * omega_c
     L_ = omega_c**4 if L is None else positive("L", L)
     k1, k2 = sta_gains(L_, k2_rule)
-    constants = [*common_constants(p, surge_pt), 2.0 * omega_c, omega_c**2, k1, k2,
-                 *yaw_eso_gains(omega_o)]
+    constants = np.array([*common_constants(p, surge_pt), 2.0 * omega_c, omega_c**2, k1, k2,
+                          *yaw_eso_gains(omega_o)])
     assert len(constants) == N_CONST
     return CompiledController("sta", sta_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,
                               rate_hz)

@@ -125,8 +125,8 @@ def make_tsmc_dob(p: Params, *, kappa: float = DEFAULT_KAPPA,
     """
     omega_o = positive("observer_ratio", observer_ratio) * bandwidth(p, kappa)
     g = p.controller
-    constants = [*common_constants(p, False), g.c_r1, g.c_r2, g.c_r3, g.k_r1, g.k_r2, g.eps_r,
-                 g.alpha_1, g.alpha_2, g.eps0, *yaw_eso_gains(omega_o)]
+    constants = np.array([*common_constants(p, False), g.c_r1, g.c_r2, g.c_r3, g.k_r1, g.k_r2,
+                          g.eps_r, g.alpha_1, g.alpha_2, g.eps0, *yaw_eso_gains(omega_o)])
     assert len(constants) == N_CONST
     return CompiledController("tsmc-2nd-dob", tsmc_dob_kernel, constants, np.zeros(N_STATE),
                               DIAG_NAMES, rate_hz)

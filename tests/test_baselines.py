@@ -1,0 +1,293 @@
+"""The baseline heading controllers (uph.control.baselines): tuning rules from the nominal
+parameters, observer poles, lag inversion, anti-windup, determinism, and the closed loop on
+the paper-step scenario in both models."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import uph
+from uph.control import CONTROLLERS, CompiledController, build, make
+from uph.control.baselines import (
+    BASELINES,
+    adrc,
+    common,
+    make_adrc,
+    make_pid,
+    make_sta,
+    make_tsmc_dob,
+    pid,
+    sta,
+    tsmc_dob,
+)
+from uph.control.protocol import ActuatorLimits, limit_command
+from uph.errors import ParameterError
+from uph.model.plant import plant_constants
+from uph.scenarios import get_scenario
+from uph.scenarios.references import reference_at
+from uph.sim.integrators import integrate_plant
+from uph.units import DEG
+
+PROPS = settings(max_examples=50, deadline=None)
+P = uph.params.load("paper")
+I_Z = common.effective_yaw_inertia(P)
+W_C = 0.5 / P.rudder.t_d
+
+
+# ------------------------------------------------------------------ closed-loop harness
+# Until uph.simulate accepts controller objects (issue 9, Sec. 1), a small loop: the
+# controller ticks from Python at its rate, the compiled plant is integrated (RK4, dt) in
+# between with the command held. REPLACE with uph.simulate(scenario, controller=ctrl,
+# model=model) when it lands.
+
+
+def closed_loop(ctrl: CompiledController, scenario: str = "paper-step", model: str = "paper",
+                dt: float = 1e-3, duration: float | None = None, rate_hz: float = 1000.0
+                ) -> dict[str, np.ndarray]:
+    """Run ``ctrl`` on the scenario's boat; return time, psi, psi_d, delta, rudder command."""
+    sc = get_scenario(scenario)
+    p = uph.params.load(model)
+    pc = plant_constants(p)
+    rc = sc.reference_constants()
+    limits = ActuatorLimits.of(p)
+    every = max(1, int(round(1.0 / (rate_hz * dt))))
+    n_ticks = int(round((sc.duration_s if duration is None else duration) / (every * dt)))
+    x = np.zeros(13)
+    x[6] = sc.u0
+    state = ctrl.initial_state()
+    ref = np.zeros(6)
+    out = np.zeros((n_ticks + 1, 5))
+    for k in range(n_ticks + 1):
+        t = k * every * dt
+        reference_at(t, rc, ref)
+        cmd, state, _ = ctrl.step(state, np.concatenate(([t], x)), ref)
+        cmd = limit_command(cmd, limits)
+        out[k] = (t, x[5], ref[2], x[12], cmd.rudder)
+        if k < n_ticks:
+            x = integrate_plant(x, pc, dt, every, cmd.thrust, cmd.rudder, sc.disturbance)[-1]
+    return dict(zip(("t", "psi", "psi_d", "delta", "delta_cmd"), out.T, strict=True))
+
+
+FACTORIES = {"pid": make_pid, "sta": make_sta, "tsmc-2nd-dob": make_tsmc_dob,
+             "adrc": make_adrc}
+
+
+@pytest.fixture(scope="module", params=[(c, m) for c in BASELINES
+                                        for m in ("paper", "physical")],
+                ids=lambda cm: f"{cm[0]}-{cm[1]}")
+def step_run(request: pytest.FixtureRequest) -> tuple[str, str, dict[str, np.ndarray]]:
+    cid, model = request.param
+    ctrl = build(cid, uph.params.load(model))
+    return cid, model, closed_loop(ctrl, model=model)
+
+
+def test_each_baseline_settles_the_paper_step(step_run) -> None:
+    cid, model, run = step_run
+    e = np.array([math.remainder(a, 2 * math.pi) for a in run["psi_d"] - run["psi"]])
+    last = run["t"] >= run["t"][-1] - 10.0
+    assert np.max(np.abs(e[last])) < 0.5 * DEG, (cid, model)
+    assert abs(e[0]) == pytest.approx(30 * DEG)  # it did have a step to settle
+
+
+def test_each_baseline_respects_the_rudder_limits(step_run) -> None:
+    _, model, run = step_run
+    p = uph.params.load(model)
+    assert np.max(np.abs(run["delta"])) <= p.rudder.delta_max + 1e-12
+    assert np.max(np.abs(run["delta_cmd"])) <= p.rudder.delta_max
+    rate = np.diff(run["delta"]) / np.diff(run["t"])
+    assert np.max(np.abs(rate)) <= p.rudder.rate_max * (1 + 1e-9)
+
+
+# ------------------------------------------------------------------ registry and factories
+
+
+def test_baselines_are_registered_ids_built_from_the_nominal_parameters() -> None:
+    for cid in BASELINES:
+        entry = CONTROLLERS[cid]
+        assert not entry.builtin and entry.description.startswith("baseline")
+        ctrl = build(cid, P)
+        assert isinstance(ctrl, CompiledController) and ctrl.id == cid
+        assert ctrl.diag_names[:len(common.COMMON_DIAG)] == common.COMMON_DIAG
+    # the factory reads the parameters it is given: a slower rudder, a lower bandwidth
+    slow = P.replace({"rudder.t_d": 1.8})
+    assert make_pid(slow).constants[pid.K_KP] == pytest.approx(
+        make_pid(P).constants[pid.K_KP] / 4)
+
+
+def test_bad_knobs_are_one_line_parameter_errors() -> None:
+    with pytest.raises(ParameterError, match="kappa"):
+        make_pid(P, kappa=-1.0)
+    with pytest.raises(ParameterError, match="ki_rule"):
+        make_pid(P, ki_rule="ziegler")
+    with pytest.raises(ParameterError, match="observer_ratio"):
+        make_adrc(P, observer_ratio=0.0)
+    with pytest.raises(ParameterError, match="k2_rule"):
+        make_sta(P, k2_rule="x")
+
+
+def test_pid_gains_follow_the_rule() -> None:
+    c = make_pid(P).constants
+    assert c[pid.K_KP] == pytest.approx(I_Z * W_C**2)
+    assert c[pid.K_KD] == pytest.approx(max(2 * W_C * I_Z - P.damping.D_66, 0.0))
+    assert c[pid.K_KI] == pytest.approx(I_Z * W_C**3 / 10)
+    assert c[pid.K_ALPHA] == 0.2
+    g = pid.pid_gains(I_Z, P.damping.D_66, W_C, ki_rule="triple")
+    # triple rule: s^3 I_z + (N_r + K_d) s^2 + K_p s + K_i = I_z (s + w)^3
+    np.testing.assert_allclose(np.roots([I_Z, P.damping.D_66 + g.K_d, g.K_p, g.K_i]),
+                               -W_C, atol=2e-4)
+
+
+def test_sta_gains_meet_the_moreno_osorio_condition() -> None:
+    c = make_sta(P).constants
+    L = W_C**4
+    assert (c[sta.K_K1], c[sta.K_K2]) == pytest.approx((1.5 * math.sqrt(L), 4 * L))
+    assert sta.moreno_osorio_condition(c[sta.K_K1], c[sta.K_K2], L)
+    for L in (1e-3, 1.0, 50.0):
+        assert sta.moreno_osorio_condition(*sta.sta_gains(L), L)
+        assert not sta.moreno_osorio_condition(*sta.sta_gains(L, "levant"), L)
+    assert (c[sta.K_C1], c[sta.K_C0]) == pytest.approx((2 * W_C, W_C**2))
+
+
+def test_tsmc_dob_keeps_the_paper_gains() -> None:
+    c = make_tsmc_dob(P).constants
+    g = P.controller
+    assert [c[i] for i in range(tsmc_dob.K_CR1, tsmc_dob.K_EPS0 + 1)] == [
+        g.c_r1, g.c_r2, g.c_r3, g.k_r1, g.k_r2, g.eps_r, g.alpha_1, g.alpha_2, g.eps0]
+
+
+# ------------------------------------------------------------------ observers
+
+
+def _poly(a: np.ndarray) -> np.ndarray:
+    return np.poly(a)
+
+
+@pytest.mark.parametrize("omega_o", [0.5, 2.78, 20.0])
+def test_yaw_eso_error_poles_are_at_minus_omega_o(omega_o: float) -> None:
+    A = common.yaw_eso_error_matrix(1.0, *common.yaw_eso_gains(omega_o))
+    np.testing.assert_allclose(_poly(A), np.poly([-omega_o] * 3), rtol=1e-12)
+
+
+@pytest.mark.parametrize("a", [0.0, 1.0, 5.0])
+def test_adrc_eso_error_poles_are_at_minus_omega_o_with_the_damping_term(a: float) -> None:
+    omega_o = 2.78
+    A = adrc.adrc_eso_error_matrix(a, *adrc.adrc_eso_gains(omega_o, a))
+    np.testing.assert_allclose(_poly(A), np.poly([-omega_o] * 4), rtol=1e-12)
+    if a > 0:  # the brief's gains (a = 0) would misplace them
+        B = adrc.adrc_eso_error_matrix(a, *adrc.adrc_eso_gains(omega_o, 0.0))
+        assert not np.allclose(_poly(B), np.poly([-omega_o] * 4), rtol=1e-3)
+
+
+def test_yaw_eso_estimates_a_constant_disturbance() -> None:
+    """On the exact design model r' = -a r + b sin(delta) + d, x2 -> d (and x3 -> 0) at the
+    rate of (s + w_o)^3, from a wrong start."""
+    a, b, d, delta, h, omega_o = 1.0, 400.0, -2.3, 0.004, 1e-3, 2.78
+    l1, l2, l3 = common.yaw_eso_gains(omega_o)
+    r, est = 0.0, (0.5, 0.0, 0.0)
+    for _ in range(int(10.0 / h)):
+        est = common.yaw_eso_advance(*est, r, delta, a, b, l1, l2, l3, h)
+        r += h * (-a * r + b * math.sin(delta) + d)
+    assert est[1] == pytest.approx(d, abs=1e-4)
+    assert est[2] == pytest.approx(0.0, abs=1e-3)
+
+
+# ------------------------------------------------------------------ lag inversion
+
+
+@PROPS
+@given(v=st.floats(-10, 10), delta=st.floats(-30 * DEG, 30 * DEG), psi_ddot=st.floats(-5, 5),
+       a=st.floats(0.0, 5.0), b=st.floats(1.0, 3000.0), t_d=st.floats(0.05, 3.0))
+def test_lag_inversion_gives_the_commanded_jerk(v, delta, psi_ddot, a, b, t_d) -> None:
+    """Unsaturated, psi''' = -a psi'' + b cos(delta) (u_r - delta)/t_d equals v."""
+    u_r = common.lag_inversion(v, delta, psi_ddot, a, b, t_d)
+    jerk = -a * psi_ddot + b * math.cos(delta) * (u_r - delta) / t_d
+    assert jerk == pytest.approx(v, rel=1e-9, abs=1e-9)
+
+
+# ------------------------------------------------------------------ anti-windup
+
+
+def _meas(t: float, psi: float, delta: float, u: float = 5.0) -> np.ndarray:
+    m = np.zeros(14)
+    m[0], m[6], m[7], m[13] = t, psi, u, delta
+    return m
+
+
+def _started(ctrl: CompiledController, t: float, integral: float = 0.0) -> np.ndarray:
+    s = ctrl.initial_state()
+    s[common.S_TIME], s[common.S_STARTED] = t, 1.0
+    s[pid.S_EINT] = integral
+    return s
+
+
+def test_pid_anti_windup_freezes_the_integral_at_a_limit() -> None:
+    ctrl = make_pid(P)
+    ref = np.array([7.7, 0.0, 0.0, 0.0, 0.0, 0.0])
+    t, h = 1.0, 1e-3
+    # rudder far to port: any command inside the limits slews at +rate_max (limit +1)
+    for e, frozen in ((0.1, True), (-0.1, False)):
+        _, ns, d = ctrl.step(_started(ctrl, t - h, 0.2), _meas(t, -e, -0.5), ref)
+        assert d["limit"] == 1.0
+        assert ns[pid.S_EINT] == pytest.approx(0.2 if frozen else 0.2 + h * e, abs=1e-15)
+    # no limit active: it integrates
+    _, ns, d = ctrl.step(_started(ctrl, t - h, 0.2), _meas(t, -0.1, 0.0), ref)
+    assert d["limit"] == 0.0
+    assert ns[pid.S_EINT] == pytest.approx(0.2 + h * 0.1, abs=1e-15)
+
+
+def test_sta_integral_is_frozen_at_a_limit() -> None:
+    ctrl = make_sta(P)
+    ref = np.array([7.7, 0.0, 0.0, 0.0, 0.0, 0.0])
+    s = ctrl.initial_state()
+    s[common.S_TIME], s[common.S_STARTED] = 0.999, 1.0
+    for x2 in (-1e4, 1e4):  # an acceleration estimate that drives the command to a limit
+        s[sta.S_ESO + common.ESO_X2] = x2
+        _, ns, d = ctrl.step(s, _meas(1.0, 0.0, 0.0), ref)
+        assert d["limit"] == -math.copysign(1.0, x2) and d["limit"] * d["sigma_r"] > 0
+        assert ns[sta.S_W] == 0.0
+    s[sta.S_ESO + common.ESO_X2] = 0.0
+    _, ns, d = ctrl.step(s, _meas(1.0, -0.01, 0.0), ref)
+    assert d["limit"] == 0.0 and d["sigma_r"] > 0
+    assert ns[sta.S_W] == pytest.approx(1e-3 * ctrl.constants[sta.K_K2])
+
+
+# ------------------------------------------------------------------ purity, determinism
+
+
+@pytest.mark.parametrize("cid", BASELINES)
+def test_step_is_pure_and_deterministic(cid: str) -> None:
+    ctrl = build(cid, P)
+    ref = np.array([7.7, 0.0, 0.5, 0.01, 0.0, 0.0])
+    state = ctrl.initial_state()
+    for k in range(3):  # a few ticks to fill the observers
+        _, state, _ = ctrl.step(state, _meas(k * 1e-3, 0.1, 0.01), ref)
+    before = state.copy()
+    a = ctrl.step(state, _meas(0.003, 0.1, 0.01), ref)
+    b = ctrl.step(state, _meas(0.003, 0.1, 0.01), ref)
+    np.testing.assert_array_equal(state, before)
+    assert a[0] == b[0] and a[2] == b[2]
+    np.testing.assert_array_equal(a[1], b[1])
+    assert all(math.isfinite(v) for v in a[2].values())
+
+
+def test_closed_loop_is_reproducible() -> None:
+    r1 = closed_loop(make_adrc(P), duration=2.0)
+    r2 = closed_loop(make_adrc(P), duration=2.0)
+    np.testing.assert_array_equal(r1["psi"], r2["psi"])
+
+
+def test_tsmc_dob_first_tick_is_tsmc_2nd() -> None:
+    """With the observer at rest (no rate, rudder amidships) the ablation gives exactly the
+    built-in TSMC_2nd's command: the law is shared, only the observer is added."""
+    ref = np.array([7.7, 0.0, 0.5, 0.0, 0.0, 0.0])
+    m = _meas(0.0, 0.1, 0.0, u=3.0)
+    dob, _, _ = make_tsmc_dob(P).step(make_tsmc_dob(P).initial_state(), m, ref)
+    base = make("tsmc-2nd", P)
+    ref_cmd, _, _ = base.step(base.initial_state(), m, ref)
+    assert dob.thrust == pytest.approx(ref_cmd.thrust, rel=1e-12)
+    assert dob.rudder == pytest.approx(ref_cmd.rudder, rel=1e-12)
