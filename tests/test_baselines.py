@@ -128,6 +128,9 @@ def test_bad_knobs_are_one_line_parameter_errors() -> None:
         make_adrc(P, observer_ratio=0.0)
     with pytest.raises(ParameterError, match="k2_rule"):
         make_sta(P, k2_rule="x")
+    with pytest.raises(ParameterError, match="w_o h <= 0.1 at 50 Hz"):
+        make_sta(P, kappa=2.0, rate_hz=50.0)  # w_o = 11 rad/s, w_o h = 0.22
+    assert make_sta(P, rate_hz=50.0).rate_hz == 50.0  # the default budget runs at 50 Hz
 
 
 def test_pid_gains_follow_the_rule() -> None:
@@ -291,3 +294,14 @@ def test_tsmc_dob_first_tick_is_tsmc_2nd() -> None:
     ref_cmd, _, _ = base.step(base.initial_state(), m, ref)
     assert dob.thrust == pytest.approx(ref_cmd.thrust, rel=1e-12)
     assert dob.rudder == pytest.approx(ref_cmd.rudder, rel=1e-12)
+
+
+def test_iso_bandwidth_kappa_matches_the_triple_pole_settling_time() -> None:
+    import control
+
+    kappa = common.iso_bandwidth_kappa(P, 3.3)
+    w = kappa / P.rudder.t_d
+    t = np.linspace(0, 10, 100001)
+    _, y = control.step_response(control.tf([w**3], [1, 3 * w, 3 * w**2, w**3]), t)
+    outside = np.nonzero(np.abs(y - 1) > 0.02)[0]
+    assert t[outside[-1]] == pytest.approx(3.3, abs=1e-3)

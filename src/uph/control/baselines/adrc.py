@@ -48,7 +48,7 @@ from uph.control.baselines.common import (
     common_constants,
     effective_yaw_inertia,
     lag_inversion,
-    positive,
+    observer_bandwidth,
     rudder_gain,
     store_common,
     surge_command,
@@ -157,7 +157,7 @@ def make_adrc(p: Params, *, kappa: float = DEFAULT_KAPPA,
         Tick rate; ``controller.rate_hz`` of ``p`` if None.
     """
     omega_c = bandwidth(p, kappa)
-    omega_o = positive("observer_ratio", observer_ratio) * omega_c
+    omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
     a = p.damping.D_66 / effective_yaw_inertia(p)
     constants = np.array([*common_constants(p, surge_pt), omega_c, *adrc_eso_gains(omega_o, a)])
     assert len(constants) == N_CONST

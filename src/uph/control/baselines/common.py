@@ -86,9 +86,28 @@ def bandwidth(p: Params, kappa: float = DEFAULT_KAPPA) -> float:
     ----------
     p : Params
     kappa : float
-        Fraction of the rudder-lag corner frequency 1/t_d, in (0, 2).
+        Multiple of the rudder-lag corner frequency 1/t_d, in (0, 10).
     """
-    return positive("kappa", kappa, 0.0, 2.0) / p.rudder.t_d
+    return positive("kappa", kappa, 0.0, 10.0) / p.rudder.t_d
+
+
+def observer_bandwidth(p: Params, kappa: float, ratio: float, rate_hz: float | None) -> float:
+    """w_o = ratio x kappa / t_d [rad/s], checked against the forward-Euler bound w_o h <= 0.1.
+
+    Parameters
+    ----------
+    p : Params
+    kappa, ratio : float
+        Bandwidth budget and observer-to-controller ratio.
+    rate_hz : float or None
+        Tick rate (``controller.rate_hz`` of ``p`` if None), h = 1/rate_hz.
+    """
+    omega_o = positive("observer_ratio", ratio) * bandwidth(p, kappa)
+    rate = p.controller.rate_hz if rate_hz is None else positive("rate_hz", rate_hz)
+    if omega_o / rate > 0.1:
+        raise ParameterError(f"observer_ratio * kappa / t_d = {omega_o:g} rad/s: allowed "
+                             f"w_o h <= 0.1 at {rate:g} Hz (w_o <= {0.1 * rate:g} rad/s)")
+    return omega_o
 
 
 def common_constants(p: Params, surge_pt: bool = False) -> list[float]:
@@ -275,3 +294,26 @@ def store_common(new_state: np.ndarray, diag: np.ndarray, integral: float, t: fl
     diag[D_DE] = de
     diag[D_DDE] = dde
     diag[D_PU] = P_u
+
+
+TRIPLE_POLE_SETTLING = 7.5166
+"""w T_s of (s + w)^3 for a 2 % band: the root of exp(-x) (1 + x + x^2/2) = 0.02."""
+
+
+def iso_bandwidth_kappa(p: Params, settling_time: float) -> float:
+    """kappa whose w_c = kappa/t_d gives a triple-pole step response the 2 % settling time
+    ``settling_time`` [s] (the brief's Sec. 5 iso-bandwidth budget: match a law's nominal
+    settling time, e.g. TSMC_2nd's on ``paper-step``).
+
+    Parameters
+    ----------
+    p : Params
+    settling_time : float
+
+    Examples
+    --------
+    >>> import uph
+    >>> round(iso_bandwidth_kappa(uph.params.load("paper"), 3.30), 2)
+    2.05
+    """
+    return TRIPLE_POLE_SETTLING / positive("settling_time", settling_time) * p.rudder.t_d

@@ -47,6 +47,7 @@ from uph.control.baselines.common import (
     lag_inversion,
     limit_direction,
     measured_heading_rate,
+    observer_bandwidth,
     positive,
     rudder_gain,
     store_common,
@@ -166,7 +167,7 @@ def make_sta(p: Params, *, kappa: float = DEFAULT_KAPPA,
         Tick rate; ``controller.rate_hz`` of ``p`` if None.
     """
     omega_c = bandwidth(p, kappa)
-    omega_o = positive("observer_ratio", observer_ratio) * omega_c
+    omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
     L_ = omega_c**4 if L is None else positive("L", L)
     k1, k2 = sta_gains(L_, k2_rule)
     constants = np.array([*common_constants(p, surge_pt), 2.0 * omega_c, omega_c**2, k1, k2,

@@ -36,10 +36,9 @@ from uph.control.baselines.common import (
     N_ESO,
     N_STATE_COMMON,
     S_INTEGRAL,
-    bandwidth,
     common_constants,
     measured_heading_rate,
-    positive,
+    observer_bandwidth,
     rudder_gain,
     store_common,
     surge_command,
@@ -123,7 +122,7 @@ def make_tsmc_dob(p: Params, *, kappa: float = DEFAULT_KAPPA,
     rate_hz : float, optional
         Tick rate; ``controller.rate_hz`` of ``p`` if None.
     """
-    omega_o = positive("observer_ratio", observer_ratio) * bandwidth(p, kappa)
+    omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
     g = p.controller
     constants = np.array([*common_constants(p, False), g.c_r1, g.c_r2, g.c_r3, g.k_r1, g.k_r2,
                           g.eps_r, g.alpha_1, g.alpha_2, g.eps0, *yaw_eso_gains(omega_o)])
