@@ -305,3 +305,10 @@ def test_iso_bandwidth_kappa_matches_the_triple_pole_settling_time() -> None:
     _, y = control.step_response(control.tf([w**3], [1, 3 * w, 3 * w**2, w**3]), t)
     outside = np.nonzero(np.abs(y - 1) > 0.02)[0]
     assert t[outside[-1]] == pytest.approx(3.3, abs=1e-3)
+
+
+@pytest.mark.parametrize("cid", BASELINES)
+def test_kernels_compile_with_the_protocol_signature(cid: str) -> None:
+    """What the simulator's compiled loop will call: a cfunc of KERNEL_SIGNATURE."""
+    kernel = build(cid, P).compiled_kernel()
+    assert kernel is not None and hasattr(kernel, "address")
