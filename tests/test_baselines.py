@@ -312,3 +312,26 @@ def test_kernels_compile_with_the_protocol_signature(cid: str) -> None:
     """What the simulator's compiled loop will call: a cfunc of KERNEL_SIGNATURE."""
     kernel = build(cid, P).compiled_kernel()
     assert kernel is not None and hasattr(kernel, "address")
+
+
+def test_ndo_estimate_is_first_order_without_overshoot() -> None:
+    """Chen's NDO on the exact model: d^ = d (1 - exp(-l0 t)) for a disturbance step."""
+    a, b, d, delta, h, l0 = 1.0, 400.0, -2.3, 0.004, 1e-3, 2.78
+    r = 0.0
+    z = -l0 * r
+    est = []
+    for _ in range(int(3.0 / h)):
+        z = common.ndo_advance(z, r, delta, a, b, l0, h)
+        r += h * (-a * r + b * math.sin(delta) + d)  # Euler plant: exact ZOH up to O(h)
+        est.append(z + l0 * r)
+    t = h * np.arange(1, len(est) + 1)
+    np.testing.assert_allclose(est, d * (1 - np.exp(-l0 * t)), atol=5e-3 * abs(d))
+    assert np.all(np.array(est) >= d - 1e-12)  # never beyond d: no overshoot
+
+
+def test_tsmc_dob_with_ndo_settles_the_paper_step() -> None:
+    run = closed_loop(make_tsmc_dob(P, observer="ndo"))
+    e = run["psi_d"] - run["psi"]
+    assert np.max(np.abs(e[run["t"] >= 50.0])) < 0.5 * DEG
+    with pytest.raises(ParameterError, match="observer"):
+        make_tsmc_dob(P, observer="kalman")

@@ -317,3 +317,17 @@ def iso_bandwidth_kappa(p: Params, settling_time: float) -> float:
     2.05
     """
     return TRIPLE_POLE_SETTLING / positive("settling_time", settling_time) * p.rudder.t_d
+
+
+@kernel
+def ndo_advance(z: float, rate: float, delta: float, a: float, b: float, l0: float,
+                h: float) -> float:
+    """One exact zero-order-hold step of Chen's nonlinear disturbance observer, per unit I_z.
+
+    Chen, Ballance, Gawthrop & O'Reilly (2000), IEEE TIE 47(4); brief Sec. 3. With
+    d^/I_z = z + l0 r and z' = -l0 z - l0 (l0 r - a r + b sin(delta)), the estimate obeys
+    (d^/I_z)' = l0 (d/I_z - d^/I_z): first order, no overshoot, d^ only (no d'^).
+    ``rate``, ``delta`` and ``b`` are the values held over the step.
+    """
+    beta = math.exp(-l0 * h)
+    return beta * z - (1.0 - beta) * (l0 * rate - a * rate + b * math.sin(delta))

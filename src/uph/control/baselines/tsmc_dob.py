@@ -31,13 +31,18 @@ from uph.control.baselines.common import (
     COMMON_DIAG,
     DEFAULT_KAPPA,
     DEFAULT_OBSERVER_RATIO,
+    ESO_B,
+    ESO_DELTA,
+    ESO_RATE,
     N_COMMON,
     N_DIAG_COMMON,
     N_ESO,
     N_STATE_COMMON,
     S_INTEGRAL,
+    S_STARTED,
     common_constants,
     measured_heading_rate,
+    ndo_advance,
     observer_bandwidth,
     rudder_gain,
     store_common,
@@ -55,14 +60,20 @@ from uph.control.heading import (
 )
 from uph.control.protocol import CompiledController
 from uph.control.terms import wrap_angle
+from uph.errors import ParameterError
 from uph.jit import kernel
 from uph.params.sets import Params
 
 (K_CR1, K_CR2, K_CR3, K_KR1, K_KR2, K_EPSR, K_A1, K_A2, K_EPS0, K_L1, K_L2,
- K_L3) = range(N_COMMON, N_COMMON + 12)
-N_CONST = N_COMMON + 12
+ K_L3, K_NDO) = range(N_COMMON, N_COMMON + 13)
+"""Constants: the shared prefix, the paper's heading gains, the ESO gains, the NDO's l_0
+(0: the ESO is used)."""
+N_CONST = N_COMMON + 13
 S_ESO = N_STATE_COMMON
-N_STATE = S_ESO + N_ESO
+S_NDO = S_ESO + N_ESO
+"""State: the shared prefix, the yaw ESO block (its held rate, delta and b serve the NDO
+too), the NDO's z [rad/s^2]."""
+N_STATE = S_NDO + 1
 DIAG_NAMES = (*COMMON_DIAG, "sigma_r", "u_req", "u_rrob", "d_hat", "d_dot_hat")
 """Shared diagnostics, then sigma_r [rad/s^2], the law's terms [rad/s^3], and the ESO's
 d^/I_z [rad/s^2] and d'^/I_z [rad/s^3]."""
@@ -82,7 +93,17 @@ def tsmc_dob_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.
     delta = meas[13]
     a = c[C_NR] / c[C_IZ]
     b = rudder_gain(c, P_u)
-    r_hat, x2, x3 = yaw_eso_estimate(state, S_ESO, rate, a, c[K_L1], c[K_L2], c[K_L3], h)
+    z = 0.0
+    l0 = c[K_NDO]
+    if l0 > 0.0:  # Chen's NDO
+        if state[S_STARTED] > 0.5:
+            z = ndo_advance(state[S_NDO], state[S_ESO + ESO_RATE], state[S_ESO + ESO_DELTA],
+                            a, state[S_ESO + ESO_B], l0, h)
+        else:
+            z = -l0 * rate  # d^ = 0 at the start
+        r_hat, x2, x3 = rate, z + l0 * rate, 0.0
+    else:
+        r_hat, x2, x3 = yaw_eso_estimate(state, S_ESO, rate, a, c[K_L1], c[K_L2], c[K_L3], h)
     psi_ddot = -a * rate + b * math.sin(delta) + x2
     e = wrap_angle(ref[2] - meas[6])
     de = ref[3] - rate
@@ -97,6 +118,7 @@ def tsmc_dob_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.
     cmd[0] = thrust
     cmd[1] = min(max(rudder, -c[C_DMAX]), c[C_DMAX])
     yaw_eso_store(new_state, S_ESO, r_hat, x2, x3, rate, delta, b)
+    new_state[S_NDO] = z
     store_common(new_state, diag, state[S_INTEGRAL] + h * integrand, t, e_u, sigma_u, e, de,
                  dde, P_u)
     diag[D_SIGMA] = sigma
@@ -107,7 +129,7 @@ def tsmc_dob_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.
 
 
 def make_tsmc_dob(p: Params, *, kappa: float = DEFAULT_KAPPA,
-                  observer_ratio: float = DEFAULT_OBSERVER_RATIO,
+                  observer_ratio: float = DEFAULT_OBSERVER_RATIO, observer: str = "eso",
                   rate_hz: float | None = None) -> CompiledController:
     """``tsmc-2nd-dob`` from the nominal parameters ``p`` (module docstring).
 
@@ -119,13 +141,18 @@ def make_tsmc_dob(p: Params, *, kappa: float = DEFAULT_KAPPA,
         Sets the observer's reference bandwidth w_c = kappa / t_d (default 0.5).
     observer_ratio : float
         w_o = observer_ratio w_c (default 5).
+    observer : {"eso", "ndo"}
+        The shared 3-state yaw ESO (default) or Chen's NDO with l_0 = w_o.
     rate_hz : float, optional
         Tick rate; ``controller.rate_hz`` of ``p`` if None.
     """
     omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
+    if observer not in ("eso", "ndo"):
+        raise ParameterError(f"observer = {observer!r}: allowed 'eso', 'ndo'")
     g = p.controller
     constants = np.array([*common_constants(p, False), g.c_r1, g.c_r2, g.c_r3, g.k_r1, g.k_r2,
-                          g.eps_r, g.alpha_1, g.alpha_2, g.eps0, *yaw_eso_gains(omega_o)])
+                          g.eps_r, g.alpha_1, g.alpha_2, g.eps0, *yaw_eso_gains(omega_o),
+                          omega_o if observer == "ndo" else 0.0])
     assert len(constants) == N_CONST
     return CompiledController("tsmc-2nd-dob", tsmc_dob_kernel, constants, np.zeros(N_STATE),
                               DIAG_NAMES, rate_hz)
