@@ -330,8 +330,18 @@ def test_ndo_estimate_is_first_order_without_overshoot() -> None:
 
 
 def test_tsmc_dob_with_ndo_settles_the_paper_step() -> None:
-    run = closed_loop(make_tsmc_dob(P, observer="ndo"))
+    run = closed_loop(make_tsmc_dob(P, observer="ndo", acceleration="observer"))
     e = run["psi_d"] - run["psi"]
     assert np.max(np.abs(e[run["t"] >= 50.0])) < 0.5 * DEG
     with pytest.raises(ParameterError, match="observer"):
         make_tsmc_dob(P, observer="kalman")
+    with pytest.raises(ParameterError, match="needs acceleration"):
+        make_tsmc_dob(P, observer="ndo")
+
+
+def test_harness_reproduces_the_compiled_loop_on_a_builtin() -> None:
+    """The Python harness above against uph.simulate, on the same built-in controller."""
+    ds = uph.simulate("paper-step", controller="tsmc-2nd", model="paper", duration=3.0)
+    run = closed_loop(make("tsmc-2nd", P), duration=3.0)
+    assert run["psi"][-1] == pytest.approx(float(ds.psi[-1]), rel=1e-9, abs=1e-12)
+    assert run["delta"][-1] == pytest.approx(float(ds.delta[-1]), rel=1e-9, abs=1e-12)
