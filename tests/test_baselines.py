@@ -345,3 +345,12 @@ def test_harness_reproduces_the_compiled_loop_on_a_builtin() -> None:
     run = closed_loop(make("tsmc-2nd", P), duration=3.0)
     assert run["psi"][-1] == pytest.approx(float(ds.psi[-1]), rel=1e-9, abs=1e-12)
     assert run["delta"][-1] == pytest.approx(float(ds.delta[-1]), rel=1e-9, abs=1e-12)
+
+
+def test_uph_list_shows_the_baselines(capsys: pytest.CaptureFixture[str]) -> None:
+    from uph.cli import main
+
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    for cid in BASELINES:
+        assert f"  {cid} " in out
