@@ -317,3 +317,21 @@ def test_alpha_1_follows_alpha_2_by_eq_48():
     q = P.replace({"controller.alpha_2": 0.6})
     assert q.controller.alpha_1 == pytest.approx(0.6 / 1.4)
     assert q.entries["controller.alpha_1"].source.startswith("eq (48)")
+
+
+def test_compiled_constants_copy_every_gain_of_the_schema():
+    """ControllerConstants is still a hand-kept copy of ControllerGains (issue 9 proposes
+    generating it); until then every numeric gain must reach the compiled constants with its
+    value (the effective gamma for gamma_u, gamma_r)."""
+    import dataclasses
+
+    from uph.params.sets import ControllerGains
+
+    g = P.replace({"controller.gamma_rule": "theory"}).controller
+    cc = controller_constants("pptsmc-2nd", P.replace({"controller.gamma_rule": "theory"}))
+    effective = {"gamma_u": g.gamma_u_eff, "gamma_r": g.gamma_r_eff}
+    numeric = [f.name for f in dataclasses.fields(ControllerGains)
+               if isinstance(getattr(g, f.name), float) and f.name != "rate_hz"]
+    assert len(numeric) == 28
+    for name in numeric:
+        assert getattr(cc, name) == effective.get(name, getattr(g, name)), name
