@@ -248,7 +248,7 @@ def test_largest_step_size_is_accepted():
 
 @pytest.mark.parametrize(("kwargs", "needle"), [
     ({"scenario": "paper-storm"}, "paper-storm"),
-    ({"scenario": "paper-step", "controller": "pid"}, "pid"),
+    ({"scenario": "paper-step", "controller": "lqr"}, "lqr"),
     ({"scenario": "paper-step", "model": "wavy"}, "wavy"),
 ])
 def test_unknown_ids(kwargs, needle):
