@@ -33,6 +33,20 @@ class SimulationDiverged(UphError, RuntimeError):
         self.state = dict(state or {})
 
 
+class ControllerError(UphError, RuntimeError):
+    """A controller raised, or returned something unusable, during a run.
+
+    Attributes
+    ----------
+    time : float
+        Simulated time [s] of the tick at which it happened.
+    """
+
+    def __init__(self, message: str, time: float = float("nan")):
+        super().__init__(message)
+        self.time = time
+
+
 def did_you_mean(name: str, choices: Iterable[object]) -> str:
     """`` (did you mean 'x'?)`` for the closest of ``choices`` to ``name``, or ``""``.
 

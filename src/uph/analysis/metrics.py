@@ -334,7 +334,8 @@ def metrics(ds: Any) -> dict[str, Any]:
     else:
         e_u_ms = np.asarray(ds["u_ref"].values - ds["u"].values, dtype=np.float64)
     delta = np.asarray(ds["delta"].values, dtype=np.float64)
-    rho = np.asarray(ds["rho"].values, dtype=np.float64)
+    rho = (np.asarray(ds["rho"].values, dtype=np.float64) if "rho" in ds
+           else np.full_like(t, np.inf))  # no funnel: 0, as the in-loop accumulator
 
     # Heading
     e_psi_deg = e_psi_rad / DEG

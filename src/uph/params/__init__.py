@@ -6,7 +6,14 @@
 0.9
 """
 
-from uph.params.loader import NAMED_SETS, apply_overrides, load
+from uph.params.loader import (
+    DESIGN_PREFIX,
+    NAMED_SETS,
+    apply_overrides,
+    boat_and_design,
+    load,
+    split_overrides,
+)
 from uph.params.schema import SCHEMA, Spec, all_keys
 from uph.params.sets import (
     AddedMass,
@@ -25,6 +32,7 @@ from uph.params.sets import (
 )
 
 __all__ = [
+    "DESIGN_PREFIX",
     "NAMED_SETS",
     "SCHEMA",
     "AddedMass",
@@ -43,5 +51,7 @@ __all__ = [
     "Thrust",
     "all_keys",
     "apply_overrides",
+    "boat_and_design",
     "load",
+    "split_overrides",
 ]

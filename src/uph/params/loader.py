@@ -2,19 +2,27 @@
 
 from __future__ import annotations
 
-import dataclasses
-import math
 import tomllib
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import numpy as np
+from uph.errors import ParameterError, did_you_mean
+from uph.params.schema import SCHEMA, all_keys
+from uph.params.sets import (
+    DESIGN_PREFIX,
+    SECTIONS,
+    Entry,
+    Params,
+    _alpha_1_follows,
+    _coerce,
+    apply_overrides,
+    build_params,
+    warn_implausible,
+)
 
-from uph.errors import ParameterError
-from uph.params.schema import CHOICES, SCHEMA, all_keys
-from uph.params.sets import SECTIONS, Entry, Params
-from uph.units import DEG, TO_SI
+__all__ = ["DESIGN_PREFIX", "NAMED_SETS", "apply_overrides", "boat_and_design", "load",
+           "split_overrides"]
 
 NAMED_SETS = ("paper", "physical")
 """Parameter sets shipped with the package (``src/uph/params/data/NAME.toml``)."""
@@ -41,52 +49,12 @@ def load(name_or_path: str | Path, overrides: dict[str, Any] | None = None) -> P
         The file cannot be read or parsed, a key is unknown, or a value is out of range.
     """
     entries, name = _read_entries(name_or_path, depth=0)
-    params = _build(name, entries)
+    params = build_params(name, entries)
+    if not (isinstance(name_or_path, str) and name_or_path in NAMED_SETS):
+        warn_implausible(params, [k for k, e in entries.items() if e.source == "user file"])
     if overrides:
         params = apply_overrides(params, overrides)
     return params
-
-
-def apply_overrides(params: Params, overrides: dict[str, Any]) -> Params:
-    """Return ``params`` with dotted-key overrides (values in the set's units), validated."""
-    entries = dict(params.entries)
-    for key, value in overrides.items():
-        if key not in entries:
-            raise ParameterError(f"unknown parameter key '{key}' (see `uph list` for the keys)")
-        old = entries[key]
-        entries[key] = Entry(_coerce(key, value), old.unit, "override")
-    _alpha_1_follows(entries, set(overrides))
-    return _build(params.name, entries)
-
-
-def _alpha_1_follows(entries: dict[str, Entry], changed: set[str]) -> None:
-    """Where alpha_2 was changed and alpha_1 was not, set alpha_1 by eq (48).
-
-    alpha_1 = alpha_2 / (2 - alpha_2) is not a free choice; an explicit alpha_1 that breaks it
-    is still refused by the cross-checks.
-    """
-    a2, a1 = "controller.alpha_2", "controller.alpha_1"
-    if a2 in changed and a1 not in changed:
-        value = entries[a2].value
-        if isinstance(value, float) and value != 2.0:
-            entries[a1] = Entry(value / (2.0 - value), entries[a1].unit,
-                                "eq (48): alpha_2 / (2 - alpha_2)")
-
-
-def _coerce(key: str, value: Any) -> float | str:
-    section, _, name = key.partition(".")
-    if name in CHOICES.get(section, {}):
-        return str(value)
-    if isinstance(value, bool):
-        raise ParameterError(f"{key} = {value!r}: expected a number")
-    if isinstance(value, str):
-        try:
-            return float(value)
-        except ValueError:
-            raise ParameterError(f"{key} = {value!r}: expected a number") from None
-    if isinstance(value, (int, float)):
-        return float(value)
-    raise ParameterError(f"{key} = {value!r}: expected a number")
 
 
 def _read_entries(name_or_path: str | Path, depth: int) -> tuple[dict[str, Entry], str]:
@@ -117,11 +85,17 @@ def _read_entries(name_or_path: str | Path, depth: int) -> tuple[dict[str, Entry
         for key, raw in table.items():
             dotted = f"{section}.{key}"
             if dotted not in all_keys():
-                raise ParameterError(f"{name}: unknown parameter key '{dotted}'")
+                raise ParameterError(f"{name}: unknown parameter key '{dotted}'"
+                                     f"{did_you_mean(dotted, all_keys())}")
             entries[dotted] = _entry(dotted, raw, entries.get(dotted), name)
             changed.add(dotted)
     if base_entries:
         _alpha_1_follows(entries, changed)
+    for section, specs in SCHEMA.items():  # keys a file may omit
+        for key, spec in specs.items():
+            dotted = f"{section}.{key}"
+            if dotted not in entries and spec.default is not None and not base_entries:
+                entries[dotted] = Entry(spec.default, spec.si, "default")
     missing = [k for k in all_keys() if k not in entries]
     if missing:
         raise ParameterError(f"{name}: missing parameter '{missing[0]}'")
@@ -159,75 +133,73 @@ def _entry(key: str, raw: Any, previous: Entry | None, where: str) -> Entry:
     return Entry(_coerce(key, raw), unit, "user file")
 
 
-def _build(name: str, entries: dict[str, Entry]) -> Params:
-    sections: dict[str, Any] = {}
-    for section, cls in SECTIONS.items():
-        kwargs: dict[str, Any] = {}
-        for key, spec in SCHEMA.get(section, {}).items():
-            dotted = f"{section}.{key}"
-            e = entries[dotted]
-            if not spec.accepts_unit(e.unit):
-                raise ParameterError(f"{dotted}: unit '{e.unit}' not allowed (use '{spec.si}')")
-            value = e.value
-            if not isinstance(value, float):
-                raise ParameterError(f"{dotted} = {value!r}: expected a number")
-            factor = TO_SI[e.unit]
-            si = value * factor
-            if not spec.contains(si):
-                raise ParameterError(
-                    f"{dotted} = {value:g}: allowed range {spec.range_text(e.unit, factor)}"
-                )
-            kwargs[key] = si
-        for key, allowed in CHOICES.get(section, {}).items():
-            dotted = f"{section}.{key}"
-            value = entries[dotted].value
-            if value not in allowed:
-                raise ParameterError(
-                    f"{dotted} = {value!r}: allowed values {', '.join(map(repr, allowed))}"
-                )
-            kwargs[key] = value
-        sections[section] = cls(**kwargs)
-    sections["hull"] = dataclasses.replace(sections["hull"], planing=sections["planing"])
-    params = Params(name=name, entries=dict(entries), **sections)
-    _cross_checks(params)
-    return params
 
 
-def _cross_checks(p: Params) -> None:
-    """Relations between keys that single ranges cannot express."""
-    h = p.hull
-    inertia = np.array(
-        [[h.I_x, -h.I_xy, -h.I_xz], [-h.I_xy, h.I_y, -h.I_yz], [-h.I_xz, -h.I_yz, h.I_z]]
-    )
-    principal = np.linalg.eigvalsh(inertia)
-    if principal.min() <= 0.0:
-        raise ParameterError(
-            "hull.I_*: the inertia tensor about the CG must be positive definite "
-            f"(smallest principal inertia {principal.min():.4g} kg m^2)"
-        )
-    a, b, c = principal
-    if a + b < c * (1 - 1e-9):
-        raise ParameterError(
-            "hull.I_*: principal inertias violate the triangle inequality "
-            f"({a:.4g} + {b:.4g} < {c:.4g} kg m^2): no rigid body has them"
-        )
-    g = p.controller
-    alpha_1 = g.alpha_2 / (2.0 - g.alpha_2)
-    if not math.isclose(g.alpha_1, alpha_1, rel_tol=1e-6, abs_tol=1e-9):
-        raise ParameterError(
-            f"controller.alpha_1 = {g.alpha_1:.6g}: eq (48) requires alpha_2/(2 - alpha_2) "
-            f"= {alpha_1:.6g}"
-        )
-    if not g.rho_ss < g.rho_0:
-        raise ParameterError(
-            f"controller.rho_ss = {g.rho_ss / DEG:g} deg: must be below "
-            f"controller.rho_0 = {g.rho_0 / DEG:g} deg"
-        )
-    for key, gamma in (("gamma_u", g.gamma_u_eff), ("gamma_r", g.gamma_r_eff)):
-        if not 0.0 < gamma < 1.0:
-            raise ParameterError(
-                f"controller.{key} = {gamma:g} from gamma_rule = 'theory' (1 - 2p): "
-                "allowed range (0, 1); choose p below 0.5"
-            )
-    if not p.thrust.min < p.thrust.max:
-        raise ParameterError(f"thrust.min = {p.thrust.min:g} N: must be below thrust.max")
+def split_overrides(overrides: dict[str, Any] | None
+                    ) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(boat, design) overrides of a run.
+
+    The rule: a key under ``design.`` changes what the controller believes (the prefix is
+    dropped); a boat key (every section but ``controller``) changes the simulated boat only;
+    a ``controller.*`` key (gains, rate) is not a property of the boat and is read by the
+    controller alone, so it changes the controller, with or without the prefix.
+
+    Parameters
+    ----------
+    overrides : dict or None
+        Dotted keys (optionally ``design.``-prefixed) to values in the set's units.
+
+    Raises
+    ------
+    ParameterError
+        An unknown key (with the closest known one).
+    """
+    boat: dict[str, Any] = {}
+    design: dict[str, Any] = {}
+    for key, value in (overrides or {}).items():
+        if key.startswith(DESIGN_PREFIX):
+            inner = key[len(DESIGN_PREFIX):]
+            if inner not in all_keys():
+                raise ParameterError(f"unknown parameter key '{key}'"
+                                     f"{did_you_mean(key, design_keys())} "
+                                     "(design.KEY takes any key of `uph list`)")
+            design[inner] = value
+        elif key.startswith("controller."):
+            design[key] = value
+        else:
+            boat[key] = value
+    return boat, design
+
+
+def design_keys() -> list[str]:
+    """Every key with the ``design.`` prefix."""
+    return [DESIGN_PREFIX + k for k in all_keys()]
+
+
+def boat_and_design(nominal: Params, overrides: dict[str, Any] | None
+                    ) -> tuple[Params, Params]:
+    """(simulated boat, controller's design set) from the nominal set and a run's overrides.
+
+    The controller is built from the nominal parameters with the ``design.`` and
+    ``controller.*`` overrides only; the simulated boat takes the boat-key overrides (its
+    ``controller.*`` values are those of the design set, so results record one set of gains).
+
+    Parameters
+    ----------
+    nominal : Params
+        The named set or the ``--config`` file.
+    overrides : dict or None
+        See :func:`split_overrides`.
+
+    Examples
+    --------
+    >>> import uph
+    >>> boat, design = boat_and_design(uph.params.load("paper"), {"rudder.t_d": 1.8})
+    >>> boat.rudder.t_d, design.rudder.t_d
+    (1.8, 0.9)
+    """
+    boat, design = split_overrides(overrides)
+    gains = {k: v for k, v in design.items() if k.startswith("controller.")}
+    p_design = apply_overrides(nominal, design) if design else nominal
+    p_boat = apply_overrides(nominal, {**boat, **gains}) if (boat or gains) else nominal
+    return p_boat, p_design

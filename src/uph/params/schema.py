@@ -27,6 +27,11 @@ class Spec:
         Whether the bound itself is excluded.
     doc : str
         One-line meaning.
+    plausible : (float, float), optional
+        Plausible range in SI units, inside the allowed one: a value outside it is accepted
+        with a warning (a likely unit slip, e.g. ``rudder.delta_max = 0.52`` in degrees).
+    default : float, optional
+        Value a parameter file may omit (source ``"default"``); None: the file must give it.
     """
 
     si: str
@@ -35,6 +40,20 @@ class Spec:
     lo_open: bool = False
     hi_open: bool = False
     doc: str = ""
+    plausible: tuple[float, float] | None = None
+    default: float | None = None
+
+    def is_plausible(self, x: float) -> bool:
+        """Whether the SI value ``x`` lies in the plausible range (True where none is set)."""
+        return self.plausible is None or self.plausible[0] <= x <= self.plausible[1]
+
+    def plausible_text(self, unit: str, factor: float) -> str:
+        """The plausible range written in the file's unit (empty where none is set)."""
+        if self.plausible is None:
+            return ""
+        u = f" {unit}" if unit not in ("", "1", "-") else ""
+        lo, hi = (v / factor for v in self.plausible)
+        return f"[{lo:.6g}, {hi:.6g}]{u}"
 
     def accepts_unit(self, unit: str) -> bool:
         """Whether a file may give this value in ``unit``."""
@@ -63,10 +82,11 @@ class Spec:
 POS: dict[str, Any] = {"lo": 0.0, "lo_open": True}
 NONNEG: dict[str, Any] = {"lo": 0.0}
 HALF_PI = math.pi / 2
+_DEG = math.pi / 180.0  # plausible ranges below are written in degrees
 
 SCHEMA: dict[str, dict[str, Spec]] = {
     "hull": {
-        "m": Spec("kg", **POS, doc="rigid-body mass"),
+        "m": Spec("kg", **POS, doc="rigid-body mass", plausible=(1.0, 1e5)),
         "I_x": Spec("kg m^2", **POS, doc="roll inertia about the CG"),
         "I_y": Spec("kg m^2", **POS, doc="pitch inertia about the CG"),
         "I_z": Spec("kg m^2", **POS, doc="yaw inertia about the CG"),
@@ -78,16 +98,18 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "z_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, down"),
     },
     "planing": {
-        "rho": Spec("kg/m^3", **POS, doc="water density"),
-        "g": Spec("m/s^2", **POS, doc="gravitational acceleration"),
+        "rho": Spec("kg/m^3", **POS, doc="water density", plausible=(990.0, 1035.0)),
+        "g": Spec("m/s^2", **POS, doc="gravitational acceleration", plausible=(9.7, 9.9)),
         "C_f": Spec("1", **POS, hi=2.0, doc="friction drag coefficient, eq (65)"),
         "A_w": Spec("m^2", **POS, doc="wetted surface, eq (65)"),
         "b": Spec("m", **POS, doc="chine width"),
         "lambda_w": Spec("1", **POS, doc="mean wetted length-beam ratio, eq (66)"),
-        "tau": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True, doc="trim angle"),
+        "tau": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True, doc="trim angle",
+                    plausible=(0.5 * _DEG, 15.0 * _DEG)),
         "epsilon": Spec("rad", lo=-HALF_PI, hi=HALF_PI, lo_open=True, hi_open=True,
                         doc="thrust line angle to the keel"),
-        "beta": Spec("rad", lo=0.0, hi=HALF_PI, hi_open=True, doc="deadrise angle"),
+        "beta": Spec("rad", lo=0.0, hi=HALF_PI, hi_open=True, doc="deadrise angle",
+                     plausible=(0.0, 35.0 * _DEG)),
         "a": Spec("m", doc="lever arm of D_f about the CG, eq (12)"),
         "c": Spec("m", doc="lever arm of N about the CG, eq (12)"),
         "f": Spec("m", doc="lever arm of T about the CG, eq (12)"),
@@ -111,11 +133,15 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "K_55": Spec("N m/rad", **NONNEG, doc="pitch restoring stiffness"),
     },
     "rudder": {
-        "t_d": Spec("s", **POS, hi=60.0, doc="first-order lag time constant, eq (41)-(43)"),
-        "rate_max": Spec("rad/s", **POS, doc="slew-rate limit"),
+        "t_d": Spec("s", **POS, hi=60.0, doc="first-order lag time constant, eq (41)-(43)",
+                    plausible=(0.01, 5.0)),
+        "rate_max": Spec("rad/s", **POS, doc="slew-rate limit",
+                         plausible=(1.0 * _DEG, 100.0 * _DEG)),
         "delta_max": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
-                          doc="rudder angle limit"),
+                          doc="rudder angle limit", plausible=(5.0 * _DEG, 45.0 * _DEG)),
         "x_delta": Spec("m", **POS, doc="moment arm of the vectored thrust, eq (39)"),
+        "dead_time": Spec("s", lo=0.0, hi=10.0, default=0.0, plausible=(0.0, 0.5),
+                          doc="pure transport delay of the rudder command before the lag"),
     },
     "thrust": {
         "min": Spec("N", doc="lowest thrust the propeller gives"),
@@ -163,11 +189,13 @@ SCHEMA: dict[str, dict[str, Spec]] = {
                          doc="clip of e/rho before tan, keeps zeta inside the funnel"),
         "P_min": Spec("N", **POS, doc="floor of P_u in the heading gain"),
         "eps0": Spec("1", **POS, hi=0.1, doc="C1 regularisation width of sig^alpha"),
-        "rate_hz": Spec("Hz", **POS, hi=1e5, doc="controller sample rate (zero-order hold)"),
+        "rate_hz": Spec("Hz", **POS, hi=1e5, doc="controller sample rate (zero-order hold)",
+                        plausible=(5.0, 1e4)),
     },
     "limits": {
         "tilt_max": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
-                         doc="|roll| or |pitch| beyond this is divergence"),
+                         doc="|roll| or |pitch| beyond this is divergence",
+                         plausible=(10.0 * _DEG, 85.0 * _DEG)),
     },
 }
 

@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field, fields
+from typing import Any
 
-from uph.params.schema import CHOICES, SCHEMA
+import numpy as np
+
+from uph.errors import ParameterError, did_you_mean
+from uph.params.schema import CHOICES, SCHEMA, all_keys
+from uph.units import DEG, TO_SI
 
 
 @dataclass(frozen=True)
@@ -94,6 +100,8 @@ class Rudder:
     rate_max: float
     delta_max: float
     x_delta: float
+    dead_time: float = 0.0
+    """Pure transport delay of the rudder command before the lag and slew limit [s]."""
 
 
 @dataclass(frozen=True)
@@ -218,8 +226,6 @@ class Params:
 
     def replace(self, overrides: dict[str, float | str]) -> Params:
         """A new validated set with ``overrides`` (dotted keys, values in the files' units)."""
-        from uph.params.loader import apply_overrides
-
         return apply_overrides(self, overrides)
 
     def to_dict(self) -> dict[str, dict[str, float | str]]:
@@ -238,3 +244,184 @@ def _check_schema_matches() -> None:
 
 
 _check_schema_matches()
+
+
+# ------------------------------------------------------------------ validation
+# Building and overriding live here, beside the classes they build, so that the loader
+# imports this module and nothing here imports the loader.
+
+def apply_overrides(params: Params, overrides: dict[str, Any]) -> Params:
+    """Return ``params`` with dotted-key overrides (values in the set's units), validated.
+
+    A value inside the allowed range but outside the key's plausible one is accepted with
+    one warning line on stderr (:func:`warn_implausible`). Keys under ``design.`` are not
+    keys of one parameter set: :func:`uph.params.boat_and_design` splits them off.
+    """
+    entries = dict(params.entries)
+    for key, value in overrides.items():
+        check_key(key)
+        old = entries[key]
+        entries[key] = Entry(_coerce(key, value), old.unit, "override")
+    _alpha_1_follows(entries, set(overrides))
+    built = build_params(params.name, entries)
+    warn_implausible(built, overrides)
+    return built
+
+
+DESIGN_PREFIX = "design."
+"""Prefix of an override that changes what the controller believes, not the boat."""
+
+
+def check_key(key: str) -> None:
+    """Raise a ParameterError for an unknown dotted key, with the closest known one.
+
+    Parameters
+    ----------
+    key : str
+    """
+    keys = all_keys()
+    if key in keys:
+        return
+    if key.startswith(DESIGN_PREFIX):
+        raise ParameterError(f"'{key}': a design key sets what the controller believes; pass "
+                             "it with the run's overrides (uph.simulate, --set, a study), not "
+                             "to one parameter set")
+    raise ParameterError(f"unknown parameter key '{key}'{did_you_mean(key, keys)} "
+                         "(see `uph list` for the keys)")
+
+
+_WARNED: set[tuple[str, float]] = set()
+
+
+def warn_implausible(params: Params, keys: Any) -> None:
+    """One line on stderr for each of ``keys`` whose value lies outside its plausible range.
+
+    Once per key and value in a process (a study would repeat it for every run).
+
+    Parameters
+    ----------
+    params : Params
+    keys : iterable of str
+    """
+    import sys
+
+    for key in keys:
+        section, _, name = key.partition(".")
+        spec = SCHEMA.get(section, {}).get(name)
+        if spec is None:
+            continue
+        si = float(params.get(key))
+        if spec.is_plausible(si) or (key, si) in _WARNED:
+            continue
+        _WARNED.add((key, si))
+        e = params.entries[key]
+        factor = TO_SI[e.unit]
+        unit = f" {e.unit}" if e.unit not in ("", "1", "-") else ""
+        print(f"uph: warning: {key} = {si / factor:g}{unit} is outside the plausible range "
+              f"{spec.plausible_text(e.unit, factor)} (allowed, but check the unit)",
+              file=sys.stderr)
+
+
+def _alpha_1_follows(entries: dict[str, Entry], changed: set[str]) -> None:
+    """Where alpha_2 was changed and alpha_1 was not, set alpha_1 by eq (48).
+
+    alpha_1 = alpha_2 / (2 - alpha_2) is not a free choice; an explicit alpha_1 that breaks it
+    is still refused by the cross-checks.
+    """
+    a2, a1 = "controller.alpha_2", "controller.alpha_1"
+    if a2 in changed and a1 not in changed:
+        value = entries[a2].value
+        if isinstance(value, float) and value != 2.0:
+            entries[a1] = Entry(value / (2.0 - value), entries[a1].unit,
+                                "eq (48): alpha_2 / (2 - alpha_2)")
+
+
+def _coerce(key: str, value: Any) -> float | str:
+    section, _, name = key.partition(".")
+    if name in CHOICES.get(section, {}):
+        return str(value)
+    if isinstance(value, bool):
+        raise ParameterError(f"{key} = {value!r}: expected a number")
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            raise ParameterError(f"{key} = {value!r}: expected a number") from None
+    if isinstance(value, (int, float)):
+        return float(value)
+    raise ParameterError(f"{key} = {value!r}: expected a number")
+
+
+def build_params(name: str, entries: dict[str, Entry]) -> Params:
+    """A validated :class:`Params` from every key's :class:`Entry` (values in their units)."""
+    sections: dict[str, Any] = {}
+    for section, cls in SECTIONS.items():
+        kwargs: dict[str, Any] = {}
+        for key, spec in SCHEMA.get(section, {}).items():
+            dotted = f"{section}.{key}"
+            e = entries[dotted]
+            if not spec.accepts_unit(e.unit):
+                raise ParameterError(f"{dotted}: unit '{e.unit}' not allowed (use '{spec.si}')")
+            value = e.value
+            if not isinstance(value, float):
+                raise ParameterError(f"{dotted} = {value!r}: expected a number")
+            factor = TO_SI[e.unit]
+            si = value * factor
+            if not spec.contains(si):
+                raise ParameterError(
+                    f"{dotted} = {value:g}: allowed range {spec.range_text(e.unit, factor)}"
+                )
+            kwargs[key] = si
+        for key, allowed in CHOICES.get(section, {}).items():
+            dotted = f"{section}.{key}"
+            value = entries[dotted].value
+            if value not in allowed:
+                raise ParameterError(
+                    f"{dotted} = {value!r}: allowed values {', '.join(map(repr, allowed))}"
+                )
+            kwargs[key] = value
+        sections[section] = cls(**kwargs)
+    sections["hull"] = dataclasses.replace(sections["hull"], planing=sections["planing"])
+    params = Params(name=name, entries=dict(entries), **sections)
+    _cross_checks(params)
+    return params
+
+
+def _cross_checks(p: Params) -> None:
+    """Relations between keys that single ranges cannot express."""
+    h = p.hull
+    inertia = np.array(
+        [[h.I_x, -h.I_xy, -h.I_xz], [-h.I_xy, h.I_y, -h.I_yz], [-h.I_xz, -h.I_yz, h.I_z]]
+    )
+    principal = np.linalg.eigvalsh(inertia)
+    if principal.min() <= 0.0:
+        raise ParameterError(
+            "hull.I_*: the inertia tensor about the CG must be positive definite "
+            f"(smallest principal inertia {principal.min():.4g} kg m^2)"
+        )
+    a, b, c = principal
+    if a + b < c * (1 - 1e-9):
+        raise ParameterError(
+            "hull.I_*: principal inertias violate the triangle inequality "
+            f"({a:.4g} + {b:.4g} < {c:.4g} kg m^2): no rigid body has them"
+        )
+    g = p.controller
+    alpha_1 = g.alpha_2 / (2.0 - g.alpha_2)
+    if not math.isclose(g.alpha_1, alpha_1, rel_tol=1e-6, abs_tol=1e-9):
+        raise ParameterError(
+            f"controller.alpha_1 = {g.alpha_1:.6g}: eq (48) requires alpha_2/(2 - alpha_2) "
+            f"= {alpha_1:.6g}"
+        )
+    if not g.rho_ss < g.rho_0:
+        raise ParameterError(
+            f"controller.rho_ss = {g.rho_ss / DEG:g} deg: must be below "
+            f"controller.rho_0 = {g.rho_0 / DEG:g} deg"
+        )
+    for key, gamma in (("gamma_u", g.gamma_u_eff), ("gamma_r", g.gamma_r_eff)):
+        if not 0.0 < gamma < 1.0:
+            raise ParameterError(
+                f"controller.{key} = {gamma:g} from gamma_rule = 'theory' (1 - 2p): "
+                "allowed range (0, 1); choose p below 0.5"
+            )
+    if not p.thrust.min < p.thrust.max:
+        raise ParameterError(f"thrust.min = {p.thrust.min:g} N: must be below thrust.max")

@@ -5,11 +5,14 @@ from uph.sim.loop import run_loop
 from uph.sim.simulate import (
     DT_MAX,
     MODELS,
+    nominal_params,
+    resolve_controller,
     resolve_params,
     simulate,
     simulate_summary,
     to_dataset,
 )
 
-__all__ = ["DT_MAX", "MODELS", "integrate_plant", "resolve_params", "rk4_step", "run_loop",
-           "simulate", "simulate_summary", "to_dataset"]
+__all__ = ["DT_MAX", "MODELS", "integrate_plant", "nominal_params", "resolve_controller",
+           "resolve_params", "rk4_step", "run_loop", "simulate", "simulate_summary",
+           "to_dataset"]

@@ -1,17 +1,34 @@
-"""The compiled closed loop: RK4 plant, zero-order-hold controller ticks, decimated logs.
+"""The compiled closed loop: RK4 plant, zero-order-hold controller ticks, dead time, logs.
 
-One function, compiled by numba from this source (and run as plain Python under
-``NUMBA_DISABLE_JIT=1``). All arrays are allocated by the caller; the loop allocates nothing.
+One source, compiled by numba (and run as plain Python under ``NUMBA_DISABLE_JIT=1``). All
+arrays are allocated by the caller (:func:`uph.sim.simulate`); the kernels allocate nothing.
+
+One loop, :func:`run_loop`, for every kind of controller (:class:`LoopController`):
+
+- the built-in autopilots (:mod:`uph.control.autopilot`), compiled in;
+- a :class:`uph.control.CompiledController`: its kernel is a first-class function of
+  :data:`uph.control.KERNEL_SIGNATURE` handed to the loop, so the loop is compiled once for
+  every such controller (and cached on disk);
+- any other controller: the loop calls back into Python at each tick (a numba ``objmode``
+  block, under a microsecond) to run the controller's ``step``; the callback is found by a
+  handle in :data:`PYTHON_TICKS`, registered only while the run lasts.
+
+The arguments come in named groups: :class:`RunSetup` (scalars of the run),
+:class:`LoopController`, :class:`Work` (per-tick arrays), :class:`Logs` and
+:class:`Accumulators`.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
+import numba
 import numpy as np
 
 from uph.control import autopilot
-from uph.control.autopilot import ControllerConstants
+from uph.control.autopilot import ControllerConstants, wrap_angle
 from uph.jit import kernel
 from uph.model.plant import DELTA, N_STATE, PlantConstants, pitching_moment_signal
 from uph.model.rudder import rudder_rate
@@ -22,89 +39,269 @@ from uph.sim.summary import accumulate
 STATUS_OK = 0
 STATUS_NONFINITE = 1
 STATUS_TILT = 2
+STATUS_BAD_COMMAND = 3
+"""A compiled controller returned a non-finite command (the step reached is its tick)."""
 
-N_AUX = 4
-AUX_NAMES = ("delta_rate", "thrust_cmd", "pitching_moment", "time")
+N_MEAS = autopilot.N_MEAS
+N_REF = autopilot.N_REF
+N_CMD = autopilot.N_CMD
+N_AUX = 5
+AUX_NAMES = ("delta_rate", "thrust_cmd", "pitching_moment", "time", "heading_error")
 
 
-class LogBuffers:
-    """Preallocated logs for ``n`` samples (plain holder; the kernel sees the arrays)."""
+class RunSetup(NamedTuple):
+    """The scalars of one run.
 
-    def __init__(self, n: int):
-        self.x = np.zeros((n, N_STATE))
-        self.cmd = np.zeros((n, autopilot.N_CMD))
-        self.ref = np.zeros((n, autopilot.N_REF))
-        self.diag = np.zeros((n, autopilot.N_DIAG))
-        self.aux = np.zeros((n, N_AUX))
+    Parameters
+    ----------
+    dt : float
+        RK4 step [s].
+    n_steps : int
+        Steps to integrate.
+    ctrl_every : int
+        Steps between controller ticks (the command is held in between).
+    log_every : int
+        Steps between log rows (a row is also written after the last step).
+    disturbance : float
+        1.0 when the pitching-moment disturbance acts, else 0.0.
+    dead_steps : int
+        Rudder dead time in steps: the plant sees the rudder command of ``dead_steps`` steps
+        earlier (0 before the first command).
+    rho_index : int
+        Diagnostic slot of the prescribed funnel half-width rho [rad], or -1.
+    """
+
+    dt: float
+    n_steps: int
+    ctrl_every: int
+    log_every: int
+    disturbance: float
+    dead_steps: int
+    rho_index: int
+
+
+class Work(NamedTuple):
+    """Per-tick arrays: what the controller reads and writes, and the loop's scratch.
+
+    ``cmd`` is the command as the controller wrote it, ``applied`` the command limited to the
+    actuator range (thrust [N], rudder [rad]) that drives the boat; ``rudder_delay`` the ring
+    buffer of the dead time (``dead_steps + 1`` slots).
+    """
+
+    meas: np.ndarray
+    ref: np.ndarray
+    cmd: np.ndarray
+    applied: np.ndarray
+    diag: np.ndarray
+    scratch: np.ndarray
+    rudder_delay: np.ndarray
+
+
+class Logs(NamedTuple):
+    """Preallocated log rows: state, applied command, reference, diagnostics, auxiliaries."""
+
+    x: np.ndarray
+    cmd: np.ndarray
+    ref: np.ndarray
+    diag: np.ndarray
+    aux: np.ndarray
+
+
+class Accumulators(NamedTuple):
+    """The in-loop metric accumulators (:mod:`uph.sim.summary`) and what they compare to."""
+
+    acc: np.ndarray
+    steps: np.ndarray
+    step_t: np.ndarray
+    step_band: np.ndarray
+    band_h: float
+
+
+def new_work(n_diag: int, dead_steps: int) -> Work:
+    """The arrays of :class:`Work` for ``n_diag`` diagnostics and a dead time of steps."""
+    return Work(np.zeros(N_MEAS), np.zeros(N_REF), np.zeros(N_CMD), np.zeros(N_CMD),
+                np.zeros(max(n_diag, 1)), np.zeros((6, 18)), np.zeros(dead_steps + 1))
+
+
+def new_logs(n: int, n_diag: int) -> Logs:
+    """Log buffers for ``n`` rows and ``n_diag`` diagnostics."""
+    return Logs(np.zeros((n, N_STATE)), np.zeros((n, N_CMD)), np.zeros((n, N_REF)),
+                np.zeros((n, max(n_diag, 1))), np.zeros((n, N_AUX)))
 
 
 @kernel
-def _log(i: int, t: float, x: np.ndarray, thrust: float, cmd: np.ndarray, ref: np.ndarray,
-         diag: np.ndarray, disturbance: float, pc: PlantConstants, log_x: np.ndarray,
-         log_cmd: np.ndarray, log_ref: np.ndarray, log_diag: np.ndarray,
-         log_aux: np.ndarray) -> None:
+def measure(k: int, x: np.ndarray, rs: RunSetup, rc: ReferenceConstants, meas: np.ndarray,
+            ref: np.ndarray) -> None:
+    """Write the measurement (t, eta, nu, delta) and the reference at step ``k``."""
+    t = k * rs.dt
+    meas[0] = t
+    for j in range(13):
+        meas[1 + j] = x[j]
+    reference_at(t, rc, ref)
+
+
+@kernel
+def apply_command(cmd: np.ndarray, applied: np.ndarray, pc: PlantConstants) -> bool:
+    """Limit the controller's command to the actuator range into ``applied``.
+
+    Returns False (and leaves ``applied``) when the command is not finite.
+    """
+    thrust, rudder = cmd[0], cmd[1]
+    if not (math.isfinite(thrust) and math.isfinite(rudder)):
+        return False
+    applied[0] = min(max(thrust, pc.thrust_min), pc.thrust_max)
+    applied[1] = min(max(rudder, -pc.delta_max), pc.delta_max)
+    return True
+
+
+@kernel
+def _log(i: int, t: float, x: np.ndarray, rudder_in: float, cmd: np.ndarray,
+         applied: np.ndarray, ref: np.ndarray, diag: np.ndarray, disturbance: float,
+         pc: PlantConstants, log_x: np.ndarray, log_cmd: np.ndarray, log_ref: np.ndarray,
+         log_diag: np.ndarray, log_aux: np.ndarray) -> None:
     for j in range(x.shape[0]):
         log_x[i, j] = x[j]
-    log_cmd[i, 0] = thrust
-    log_cmd[i, 1] = min(max(cmd[1], -pc.delta_max), pc.delta_max)
+    log_cmd[i, 0] = applied[0]
+    log_cmd[i, 1] = applied[1]
     for j in range(ref.shape[0]):
         log_ref[i, j] = ref[j]
     for j in range(diag.shape[0]):
         log_diag[i, j] = diag[j]
-    log_aux[i, 0] = rudder_rate(x[DELTA], cmd[1], pc.t_d, pc.rate_max, pc.delta_max)
+    log_aux[i, 0] = rudder_rate(x[DELTA], rudder_in, pc.t_d, pc.rate_max, pc.delta_max)
     log_aux[i, 1] = cmd[0]
     log_aux[i, 2] = disturbance * pitching_moment_signal(x[6], pc)
     log_aux[i, 3] = t
+    log_aux[i, 4] = wrap_angle(ref[2] - x[5])
+
+
+TICK_BUILTIN, TICK_KERNEL, TICK_PYTHON = 0, 1, 2
+"""How :func:`run_loop` ticks the controller: built-in autopilot, compiled kernel, Python."""
+
+
+@kernel
+def no_kernel(constants: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
+              cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
+    """The kernel slot of :func:`run_loop` when the controller is not a compiled kernel."""
+
+
+class LoopController(NamedTuple):
+    """How :func:`run_loop` runs the controller.
+
+    Parameters
+    ----------
+    tick : int
+        TICK_BUILTIN (``cc``), TICK_KERNEL (``kernel``, ``constants``) or TICK_PYTHON
+        (``python_tick(handle, k)``, whose first tick the caller has made).
+    cc : ControllerConstants
+        A built-in autopilot's constants (any valid ones otherwise: unused).
+    kernel : first-class function of :data:`uph.control.KERNEL_SIGNATURE`
+        :func:`no_kernel` unless ``tick`` is TICK_KERNEL.
+    constants, state, new_state : ndarray
+        The compiled controller's constants and state (its starting state on entry).
+    handle : int
+        Key of the Python tick in :data:`PYTHON_TICKS`.
+    """
+
+    tick: int
+    cc: ControllerConstants
+    kernel: Any
+    constants: np.ndarray
+    state: np.ndarray
+    new_state: np.ndarray
+    handle: int
+
+
+PYTHON_TICKS: dict[int, Callable[[int], int]] = {}
+"""Handle -> tick callback of each running Python controller (only while it runs)."""
+
+
+def python_tick(handle: int, k: int) -> int:
+    """Run the Python tick of ``handle`` at step ``k``: 0 when it succeeded, else 1."""
+    return PYTHON_TICKS[handle](k)
+
+
+@kernel
+def _tick_python(handle: int, k: int) -> int:
+    """Call back into Python for the tick at step ``k`` (holding the GIL for it only)."""
+    with numba.objmode(failed="int64"):
+        failed = python_tick(handle, k)
+    return failed
 
 
 @kernel(nogil=True)
-def run_loop(x: np.ndarray, pc: PlantConstants, cc: ControllerConstants,
-             rc: ReferenceConstants, disturbance: float, dt: float, n_steps: int,
-             ctrl_every: int, log_every: int, log_x: np.ndarray, log_cmd: np.ndarray,
-             log_ref: np.ndarray, log_diag: np.ndarray, log_aux: np.ndarray,
-             acc: np.ndarray, acc_steps: np.ndarray, step_t: np.ndarray,
-             step_band: np.ndarray, band_h: float) -> tuple[int, int, int]:
-    """Integrate ``n_steps`` of ``dt`` from state ``x`` (modified in place).
+def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: ReferenceConstants,
+             rs: RunSetup, w: Work, logs: Logs, accs: Accumulators) -> tuple[int, int, int]:
+    """Integrate ``rs.n_steps`` steps of ``rs.dt`` from state ``x`` (modified in place).
 
-    The controller ticks every ``ctrl_every`` steps and its command is held in between;
-    a log row is written every ``log_every`` steps and after the last step; the metrics
-    accumulators (:mod:`uph.sim.summary`) take every step.
+    At each step k (time k dt): every ``ctrl_every`` steps and at the last, a controller
+    tick (measurement, reference, command limited to the actuator range, held until the
+    next tick); a log row every ``log_every`` steps and at the last; the accumulators take
+    the sample (the loop's heading error wrap(psi_d - psi) and surge error u_d - u against
+    the reference in force; rho from the controller's diagnostics where it has one); the
+    rudder command enters the dead-time buffer and the one of ``dead_steps`` earlier drives
+    the plant; one RK4 step (none after the last).
 
     Returns
     -------
     (status, step, n_logged)
-        status is STATUS_OK, STATUS_NONFINITE or STATUS_TILT; ``step`` the step reached.
+        STATUS_OK, STATUS_NONFINITE, STATUS_TILT, or STATUS_BAD_COMMAND (a non-finite
+        compiled command, or a failed Python tick); the step reached; rows logged.
     """
-    scratch = np.zeros((6, 18))
-    meas = np.zeros(autopilot.N_MEAS)
-    ref = np.zeros(autopilot.N_REF)
-    cmd = np.zeros(autopilot.N_CMD)
-    diag = np.zeros(autopilot.N_DIAG)
-    state = np.zeros(autopilot.N_STATE)
-    new_state = np.zeros(autopilot.N_STATE)
-    autopilot.initial_state(state)
-    thrust = 0.0
+    # Arrays are taken out of the groups once, and read outside branches where the loop
+    # runs (the dead-time buffer is zero before its first command; rho's slot is read even
+    # when unused): that keeps numba's reference-count pruning effective (see uph.jit).
+    buf, scratch, cmd, applied, diag = w.rudder_delay, w.scratch, w.cmd, w.applied, w.diag
+    meas, ref = w.meas, w.ref
+    log_x, log_cmd, log_ref, log_diag, log_aux = logs.x, logs.cmd, logs.ref, logs.diag, logs.aux
+    acc, steps, step_t, step_band, band_h = (accs.acc, accs.steps, accs.step_t, accs.step_band,
+                                             accs.band_h)
+    state, new_state, constants, cc, step = ctrl.state, ctrl.new_state, ctrl.constants, \
+        ctrl.cc, ctrl.kernel
+    tick, handle = ctrl.tick, ctrl.handle
+    dt, n_steps, log_every, ctrl_every = rs.dt, rs.n_steps, rs.log_every, rs.ctrl_every
+    disturbance, rho_index = rs.disturbance, rs.rho_index
+    nb = buf.shape[0]
+    rho_slot = max(rho_index, 0)
+    n_state = state.shape[0]
+    if tick == TICK_BUILTIN:
+        autopilot.initial_state(state)
+    thrust, rudder = applied[0], applied[1]
     n_logged = 0
     for k in range(n_steps + 1):
         t = k * dt
-        if k % ctrl_every == 0 or k == n_steps:
+        if (k % ctrl_every == 0 or k == n_steps) and not (tick == TICK_PYTHON and k == 0):
             meas[0] = t
             for j in range(13):
                 meas[1 + j] = x[j]
             reference_at(t, rc, ref)
-            autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
-            for j in range(autopilot.N_STATE):  # a copy, not a swap of the two arrays:
+            if tick == TICK_BUILTIN:
+                autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
+            elif tick == TICK_KERNEL:
+                step(constants, state, meas, ref, cmd, new_state, diag)
+            else:
+                if _tick_python(handle, k) != 0:
+                    return STATUS_BAD_COMMAND, k, n_logged
+            for j in range(n_state):  # a copy, not a swap of the two arrays:
                 state[j] = new_state[j]  # reassigning array variables costs reference counts
-            thrust = min(max(cmd[0], pc.thrust_min), pc.thrust_max)
+            if not apply_command(cmd, applied, pc):
+                return STATUS_BAD_COMMAND, k, n_logged
+            thrust, rudder = applied[0], applied[1]
+        buf[k % nb] = rudder
+        rudder_in = buf[(k + 1) % nb]  # the command of step k - dead_steps (0 before)
         if k % log_every == 0 or k == n_steps:
-            _log(n_logged, t, x, thrust, cmd, ref, diag, disturbance, pc, log_x, log_cmd,
-                 log_ref, log_diag, log_aux)
+            _log(n_logged, t, x, rudder_in, cmd, applied, ref, diag, disturbance, pc, log_x,
+                 log_cmd, log_ref, log_diag, log_aux)
             n_logged += 1
-        accumulate(acc, acc_steps, step_t, step_band, band_h, t, dt if k < n_steps else 0.0,
-                   x, diag, cmd, thrust, pc)
+        e = wrap_angle(ref[2] - x[5])
+        e_u = ref[0] - x[6]
+        rho = diag[rho_slot]
+        if rho_index < 0:
+            rho = 0.0
+        accumulate(acc, steps, step_t, step_band, band_h, t, dt if k < n_steps else 0.0, x, e,
+                   e_u, rho, rudder_in, thrust, pc)
         if k == n_steps:
             break
-        rk4_step(x, dt, thrust, cmd[1], disturbance, pc, scratch)
+        rk4_step(x, dt, thrust, rudder_in, disturbance, pc, scratch)
         for j in range(x.shape[0]):
             if not math.isfinite(x[j]):
                 return STATUS_NONFINITE, k + 1, n_logged

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from uph.control import autopilot
 from uph.jit import kernel
 from uph.model.plant import DELTA, PlantConstants
 from uph.model.rudder import rudder_rate
@@ -36,11 +35,17 @@ def new_accumulators(n_surge_steps: int) -> tuple[np.ndarray, np.ndarray]:
 
 @kernel
 def accumulate(acc: np.ndarray, steps: np.ndarray, step_t: np.ndarray, step_band: np.ndarray,
-               band_h: float, t: float, dt: float, x: np.ndarray, diag: np.ndarray,
-               cmd: np.ndarray, thrust: float, pc: PlantConstants) -> None:
-    """Add the sample at time t (held over dt) to the accumulators."""
-    e = abs(diag[autopilot.D_E])
-    e_u = abs(diag[autopilot.D_EU])
+               band_h: float, t: float, dt: float, x: np.ndarray, heading_error: float,
+               surge_error: float, rho: float, rudder_cmd: float, thrust: float,
+               pc: PlantConstants) -> None:
+    """Add the sample at time t (held over dt) to the accumulators.
+
+    ``heading_error`` wrap(psi_d - psi) [rad] and ``surge_error`` u_d - u [m/s] are the
+    loop's (not a controller's); ``rho`` the prescribed funnel [rad] where the controller
+    has one (else <= 0: not accumulated); ``rudder_cmd`` the command the actuator sees [rad].
+    """
+    e = abs(heading_error)
+    e_u = abs(surge_error)
     acc[A_ITAE_H] += t * e * dt
     acc[A_IAE_H] += e * dt
     acc[A_MAX_H] = max(acc[A_MAX_H], e)
@@ -48,14 +53,13 @@ def accumulate(acc: np.ndarray, steps: np.ndarray, step_t: np.ndarray, step_band
     if out_h:
         acc[A_LAST_OUT_H] = t
     acc[A_ENDED_OUT_H] = 1.0 if out_h else 0.0
-    rho = diag[autopilot.D_RHO]
     if rho > 0.0:
         acc[A_MAX_RHO] = max(acc[A_MAX_RHO], e / rho)
     acc[A_ITAE_U] += t * e_u * dt
     acc[A_IAE_U] += e_u * dt
     acc[A_MAX_U] = max(acc[A_MAX_U], e_u)
     acc[A_MAX_DELTA] = max(acc[A_MAX_DELTA], abs(x[DELTA]))
-    rate = rudder_rate(x[DELTA], cmd[1], pc.t_d, pc.rate_max, pc.delta_max)
+    rate = rudder_rate(x[DELTA], rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)
     acc[A_MAX_RATE] = max(acc[A_MAX_RATE], abs(rate))
     acc[A_MAX_THRUST] = max(acc[A_MAX_THRUST], abs(thrust))
     acc[A_FINAL_H] = e
