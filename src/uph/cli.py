@@ -95,7 +95,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
         model = args.model or "paper"
     else:
         raise ParameterError(f"--model '{args.model}' unknown (allowed: {', '.join(MODELS)})")
-    ds = simulate(args.scenario, controller=args.controller, model=model, dt=args.dt,
+    controller = args.controller
+    if controller is not None and ":" in controller:
+        # a user's controller: import it, build it from the nominal set and check it
+        # before the run, so bad input is one line and exit 2, with nothing written
+        from uph.control import check_controller
+        from uph.sim import nominal_params
+
+        check_controller(controller, nominal_params(model))
+    ds = simulate(args.scenario, controller=controller, model=model, dt=args.dt,
                   overrides=overrides or None)
     m = metrics(ds)
     h, s = m["heading"], m["surge"]
@@ -188,11 +196,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="simulate one scenario with one controller")
     run.add_argument("scenario")
-    run.add_argument("--controller", default=None, help="controller id (see `uph list`)")
+    run.add_argument("--controller", default=None,
+                     help="controller id (see `uph list`) or package.module:attr (an object "
+                     "with initial_state() and step(), or a callable taking the nominal "
+                     "Params and returning one)")
     run.add_argument("--model", default=None, help="paper (default) or physical")
     run.add_argument("--dt", type=_positive_float("--dt"), default=1e-3, help="RK4 step [s]")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a parameter, in the unit `uph list` shows")
+                     help="override a parameter, in the unit `uph list` shows: a boat key "
+                     "changes the simulated boat only, design.KEY what the controller is "
+                     "built from, controller.* the controller")
     run.add_argument("--config", default=None, help="parameter file (TOML) instead of --model")
     run.add_argument("--out", default=None, help="write the run as NetCDF (FILE.nc)")
     run.set_defaults(func=_cmd_run)

@@ -25,6 +25,7 @@ from uph.control.registry import (
     make,
     register,
 )
+from uph.control.check import check_controller
 
 __all__ = [
     "BUILTIN_SPECS",
@@ -41,6 +42,7 @@ __all__ = [
     "Measurement",
     "Reference",
     "build",
+    "check_controller",
     "controller_constants",
     "get_entry",
     "get_spec",

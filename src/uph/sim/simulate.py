@@ -360,7 +360,7 @@ def _run(scenario: str | Scenario, controller: Any, model: str | Params, dt: flo
 
 def _controller_failed(s: _Setup, k: int, what: str) -> None:
     t = k * s.dt
-    msg = " ".join(f"controller '{s.controller}' {what} at t = {t:.3f} s".split())
+    msg = " ".join(f"controller '{s.controller}' at t = {t:.3f} s: {what}".split())
     if k == 0:
         raise ParameterError(msg)
     raise ControllerError(msg, time=t)
