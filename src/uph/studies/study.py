@@ -37,9 +37,10 @@ from typing import Any
 
 import numpy as np
 
-from uph.control.registry import get_spec
-from uph.errors import ParameterError
-from uph.params import load
+from uph.control.registry import BUILTIN_SPECS, build, get_entry
+from uph.errors import ParameterError, did_you_mean
+from uph.params import DESIGN_PREFIX, boat_and_design, load
+from uph.params.loader import design_keys
 from uph.params.schema import CHOICES, all_keys
 from uph.scenarios.registry import get_scenario
 from uph.sim.simulate import MODELS, step_counts
@@ -254,6 +255,64 @@ class Study:
         return RunSpec(index, sample, self.sample_seed(sample), point, self.controllers[c],
                        values)
 
+    # ------------------------------------------------ keys a controller ignores
+
+    @cached_property
+    def unread_keys(self) -> dict[str, tuple[str, ...]]:
+        """Controller -> the varied keys it does not read (reported once at the start).
+
+        Only keys that change the controller alone can be unread: ``controller.*`` and
+        ``design.*`` keys (a boat key changes the simulated boat). A controller reads a key
+        when building it from two parameter sets that differ in that key gives different
+        constants; a plain Python object is assumed to read every key.
+        """
+        base = load(self.model)
+        out: dict[str, tuple[str, ...]] = {}
+        for c in self.controllers:
+            unread = []
+            for key in self.param_keys:
+                if not (key.startswith("controller.") or key.startswith(DESIGN_PREFIX)):
+                    continue
+                values = self._two_values(key)
+                if values is None:
+                    continue
+                prints = [_behaviour(c, boat_and_design(base, {key: v})[1])
+                          for v in values]
+                if prints[0] is not None and prints[0] == prints[1]:
+                    unread.append(key)
+            out[c] = tuple(unread)
+        return out
+
+    def _two_values(self, key: str) -> tuple[GridValue, GridValue] | None:
+        vary, grid = dict(self.vary), dict(self.grid)
+        values: tuple[GridValue, ...] = (tuple(dict.fromkeys(vary[key].check_values()))
+                                         if key in vary else grid[key])
+        return (values[0], values[1]) if len(values) >= 2 else None
+
+    def canonical_run(self, index: int) -> int:
+        """The run that simulates the same boat and controller as run ``index``.
+
+        ``index`` itself, unless its controller does not read some varied keys: then the run
+        with those ``[grid]`` keys at their first value (and sample 0 when it reads none of
+        the ``[vary]`` keys and every sample is the same boat to it).
+        """
+        spec = self.run(index)
+        unread = set(self.unread_keys.get(spec.controller, ()))
+        if not unread:
+            return index
+        n_c = len(self.controllers)
+        c = self.controllers.index(spec.controller)
+        sample = spec.sample
+        if self.vary and all(k in unread for k in self.vary_keys):
+            sample = 0
+        point, stride = 0, 1
+        rest = spec.grid_point
+        for key, values in reversed(self.grid):
+            rest, j = divmod(rest, len(values))
+            point += (0 if key in unread else j) * stride
+            stride *= len(values)
+        return (sample * self.n_grid + point) * n_c + c
+
     # --------------------------------------------------------------- identity
 
     def to_dict(self) -> dict[str, Any]:
@@ -294,6 +353,41 @@ class Study:
     def fingerprint(self) -> str:
         """The study id plus the chunking: chunk files are reusable only when it matches."""
         return f"{self.study_id}-c{self.chunk_size}"
+
+
+PROBE_TICKS = 12
+"""Ticks on which two builds of a controller are compared (:func:`_behaviour`)."""
+
+
+def _behaviour(controller: str, p_design: Any) -> Any:
+    """What a compiled controller built from ``p_design`` does on fixed probe ticks.
+
+    Its rate and, tick after tick from its initial state, its commands, states and
+    diagnostics on seeded, varied boat states and references (every term of a law acts
+    on them). None for a plain Python object: it is assumed to read every key.
+    """
+    from uph.control.protocol import CompiledController, Measurement, Reference
+    from uph.control.registry import Controller, make
+
+    obj = make(controller, p_design) if controller in BUILTIN_SPECS else build(controller,
+                                                                              p_design)
+    if not isinstance(obj, (Controller, CompiledController)):
+        return None
+    rng = np.random.Generator(np.random.PCG64(12345))
+    out: list[Any] = [obj.rate_hz or p_design.controller.rate_hz]
+    state = obj.initial_state()
+    t = 0.0
+    for _ in range(PROBE_TICKS):
+        t += float(rng.uniform(1e-3, 2.0))
+        eta = [0.0, 0.0, 0.0, *rng.uniform(-0.3, 0.3, 2), rng.uniform(-1.0, 1.0)]
+        nu = [rng.uniform(3.0, 12.0), *rng.uniform(-0.5, 0.5, 5)]
+        m = Measurement(t=t, eta=eta, nu=nu, delta=float(rng.uniform(-0.4, 0.4)))
+        r = Reference(u_d=float(rng.uniform(5.0, 10.0)), psi_d=float(rng.uniform(-1.0, 1.0)),
+                      u_d_dot=float(rng.normal()), psi_d_dot=float(rng.normal()),
+                      psi_d_ddot=float(rng.normal()), psi_d_dddot=float(rng.normal()))
+        cmd, state, diag = obj.step(state, m, r)
+        out.append((cmd.thrust, cmd.rudder, np.asarray(state).tolist(), sorted(diag.items())))
+    return out
 
 
 def _digest(doc: Any) -> str:
@@ -359,7 +453,7 @@ def parse_study(doc: dict[str, Any], name: str = "study") -> Study:
         raise ParameterError("controllers: expected a non-empty list of controller ids")
     controllers = tuple(_string(c, "controllers") for c in raw_ctrl)
     for c in controllers:
-        get_spec(c)
+        _check_controller(c, model)
     if len(set(controllers)) != len(controllers):
         dup = next(c for c in controllers if controllers.count(c) > 1)
         raise ParameterError(f"controllers: '{dup}' listed twice")
@@ -387,7 +481,7 @@ def parse_study(doc: dict[str, Any], name: str = "study") -> Study:
     for key, dist in vary:
         for value in dist.check_values():
             try:
-                base.replace({key: value})
+                boat_and_design(base, {key: value})
             except ParameterError as exc:
                 hint = ""
                 if dist.kind == "normal" and value not in (dist.a, dist.min, dist.max):
@@ -398,7 +492,7 @@ def parse_study(doc: dict[str, Any], name: str = "study") -> Study:
     for key, values in grid:
         for item in values:
             try:
-                base.replace({key: item})
+                boat_and_design(base, {key: item})
             except ParameterError as exc:
                 raise ParameterError(f"grid '{key}': {exc}") from None
 
@@ -419,7 +513,8 @@ def _flatten(table: Any, section: str, is_leaf: Any, prefix: str = "") -> dict[s
     out: dict[str, Any] = {}
     for key, value in table.items():
         dotted = prefix + key
-        if isinstance(value, dict) and not is_leaf(value) and dotted not in all_keys():
+        if isinstance(value, dict) and not is_leaf(value) and dotted not in all_keys() \
+                and dotted not in design_keys():
             out.update(_flatten(value, section, is_leaf, dotted + "."))
         else:
             out[dotted] = value
@@ -427,11 +522,22 @@ def _flatten(table: Any, section: str, is_leaf: Any, prefix: str = "") -> dict[s
 
 
 def _check_key(key: str, section: str) -> None:
-    if key not in all_keys():
-        raise ParameterError(f"{section}: unknown parameter key '{key}' (see `uph list`)")
+    inner = key[len(DESIGN_PREFIX):] if key.startswith(DESIGN_PREFIX) else key
+    if inner not in all_keys():
+        hint = did_you_mean(key, [*all_keys(), *design_keys()])
+        raise ParameterError(f"{section}: unknown parameter key '{key}'{hint} (see `uph list`)")
+
+
+def _check_controller(controller: str, model: str) -> None:
+    """A controller id or ``package.module:attr`` that builds from the nominal model."""
+    if ":" in controller:
+        build(controller, load(model))
+    else:
+        get_entry(controller)
 
 
 def _is_choice(key: str) -> bool:
+    key = key[len(DESIGN_PREFIX):] if key.startswith(DESIGN_PREFIX) else key
     section, _, name = key.partition(".")
     return name in CHOICES.get(section, {})
 

@@ -120,6 +120,11 @@ def run_one(study: Study, index: int, out: str | None = None) -> dict[str, Any]:
                            "controller": spec.controller, **spec.values,
                            "status": "ok", "message": ""}
     metrics: dict[str, Any] = {}
+    same = study.canonical_run(index)
+    if same != index:  # the same boat and controller as an earlier run: not run again
+        keys = ", ".join(study.unread_keys[spec.controller])
+        row["message"] = f"{SAME_AS} {same} ({spec.controller} does not read {keys})"
+        return {**row, **dict.fromkeys(METRIC_COLUMNS, math.nan)}
     try:
         args = dict(controller=spec.controller, model=study.model, dt=study.dt,
                     overrides=dict(spec.values), duration=study.duration)
@@ -140,6 +145,23 @@ def run_one(study: Study, index: int, out: str | None = None) -> dict[str, Any]:
         value = metrics.get(group, {}).get(key) if metrics else None
         row[name] = math.nan if value is None else float(value)
     return row
+
+
+SAME_AS = "same as run"
+"""Message prefix of a row whose run was not simulated: it repeats the run it names (its
+controller does not read the keys in which the two differ); the table copies that run's
+status and metrics into it (:func:`_fill_repeats`)."""
+
+
+def _fill_repeats(df: pd.DataFrame) -> pd.DataFrame:
+    """Copy the status and metrics of each named run into the rows that repeat it."""
+    repeat = df["message"].str.startswith(SAME_AS)
+    if not repeat.any():
+        return df
+    source = df.loc[repeat, "message"].str.split().str[3].astype("int64").to_numpy()
+    cols = ["status", *METRIC_COLUMNS]
+    df.loc[repeat, cols] = df.loc[source, cols].to_numpy()
+    return df
 
 
 def run_chunk(study: Study, chunk: int, out: str | None = None) -> pd.DataFrame:
@@ -479,6 +501,7 @@ def _assemble(out: Path, study: Study, failed: dict[int, pd.DataFrame]) -> pd.Da
     df = df.astype(columns(study))
     if not np.array_equal(df["run_index"].to_numpy(), np.arange(study.n_runs)):
         raise RuntimeError("chunk files do not cover the study's runs in order")
+    df = _fill_repeats(df).astype(columns(study))
     _write_parquet(df, out / "runs.parquet", study)
     return df
 
@@ -562,6 +585,10 @@ def cli_main(study: Path, out: Path | None = None, scheduler: str | None = None,
     """``uph sweep STUDY.toml [--out DIR] [--scheduler ADDRESS] [--workers N]``."""
     s = load_study(study)
     out = out if out is not None else Path("sweeps") / Path(study).stem
+    for controller, keys in s.unread_keys.items():
+        if keys:
+            print(f"uph: {controller} does not read {', '.join(keys)}: its runs that differ "
+                  "only there are run once (rows say 'same as run N')", file=sys.stderr)
     res = run_study(s, out, scheduler=scheduler, workers=workers, progress=True)
     c = res.counts
     reused = res.n_chunks - len(res.computed_chunks) - len(res.failed_chunks)
