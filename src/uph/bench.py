@@ -14,7 +14,11 @@ Each measurement is the median of several repetitions after a warm-up:
   per simulated second, and the numba allocations per step (none);
 - horizons: 30 s, 300 s and 3000 s, to show the cost per step does not grow with time;
 - parallel: many runs on a thread pool (``run_loop`` releases the GIL) with 1 worker and with
-  one per core, the aggregate steps per second and the scaling; and batches of growing size.
+  one per core, the aggregate steps per second and the scaling; and batches of growing size;
+- user controllers: the ticks per second of a no-op Python controller (a constant command)
+  at 1 kHz, and the steps per second of the reference autopilot run as a
+  :class:`uph.control.CompiledController` (the same law, through the compiled-controller
+  path) over its steps per second as a built-in.
 
 The targets are checked here and only here (never in the unit tests); ``cli_main`` returns 1
 when one is missed in a full run. ``quick=True`` shortens every horizon for a smoke test and
@@ -37,7 +41,12 @@ from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
+import numpy as np
+
+from uph.control import autopilot
+from uph.control.autopilot import ControllerConstants
 from uph.errors import UphError
+from uph.jit import kernel
 
 SCHEMA_VERSION = 1
 """Bumped when a JSON key changes meaning or disappears (new keys do not bump it)."""
@@ -76,6 +85,10 @@ TARGETS = (
            "<=", 1.3),
     Target("batch_cost_spread", "slowest / fastest wall time per run over the batches", "x",
            "<=", 1.3),
+    Target("python_controller_ticks_per_s", "no-op Python controller, ticks/s at 1 kHz",
+           "ticks/s", ">=", 100_000.0),
+    Target("compiled_controller_ratio", "same law as a CompiledController / as a built-in",
+           "x", ">=", 0.5),
     Target("reproduce_cold_s", "`uph reproduce` from an empty numba cache (issue 4)", "s",
            "<=", 120.0),
     Target("reproduce_warm_s", "`uph reproduce` with a warm numba cache (issue 4)", "s",
@@ -116,6 +129,83 @@ def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ
     if status != STATUS_OK:
         raise UphError(f"benchmark run {SCENARIO}/{controller} diverged (status {status})")
     return s.n_steps, seconds
+
+
+class NoopController:
+    """A Python controller returning a constant command: the framework's own cost per tick."""
+
+    def initial_state(self) -> None:
+        return None
+
+    def step(self, state: Any, measurement: Any, reference: Any) -> tuple[Any, Any, dict]:
+        return (300.0, 0.0), state, {}
+
+
+N_CC_SCALARS = 46
+"""Scalar fields of :class:`uph.control.autopilot.ControllerConstants` (then 3 arrays)."""
+
+
+@kernel
+def autopilot_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
+                     cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
+    """The built-in autopilot as a kernel of :data:`uph.control.KERNEL_SIGNATURE`.
+
+    ``c``: the ControllerConstants scalars, then the three schedule arrays of equal length.
+    """
+    n = (c.shape[0] - N_CC_SCALARS) // 3
+    a = N_CC_SCALARS
+    cc = ControllerConstants(
+        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11], c[12],
+        c[13], c[14], c[15], c[16], c[17], c[18], c[19], c[20], c[21], c[22], c[23],
+        c[24], c[25], c[26], c[27], c[28], c[29], c[30], c[31], c[32], c[33], c[34],
+        c[35], c[36], c[37], c[38], c[39], c[40], c[41], c[42], c[43], c[44], c[45],
+        c[a:a + n], c[a + n:a + 2 * n], c[a + 2 * n:a + 3 * n])
+    autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
+
+
+def compiled_autopilot(controller: str) -> Any:
+    """A built-in autopilot as a :class:`uph.control.CompiledController` (same law)."""
+    from uph.control import CompiledController
+    from uph.control.registry import controller_constants
+    from uph.params import load
+    from uph.scenarios import get_scenario
+
+    fields = ControllerConstants._fields
+    if len(fields) != N_CC_SCALARS + 3:  # pragma: no cover - keeps the kernel honest
+        raise UphError("ControllerConstants changed: update uph.bench.autopilot_kernel")
+    cc = controller_constants(controller, load(MODEL), get_scenario(SCENARIO).schedule_arrays())
+    flat = np.concatenate([np.array(cc[:N_CC_SCALARS], dtype=float), *cc[N_CC_SCALARS:]])
+    return CompiledController(f"{controller}-compiled", autopilot_kernel, flat,
+                              np.zeros(autopilot.N_STATE), autopilot.DIAG_NAMES)
+
+
+def time_controller_loop(controller: Any, duration: float) -> tuple[int, float]:
+    """(steps, seconds) of the loop of one run with a controller object (setup excluded)."""
+    from uph.sim.simulate import _run_python, _setup
+
+    s = _setup(SCENARIO, controller, MODEL, DT_S, None, duration, LOG_RATE_HZ)
+    t0 = time.perf_counter()
+    if s.ctrl.kind == "python":
+        _run_python(s)
+    else:
+        from uph.sim.loop import run_loop
+
+        run_loop(*s.loop_args)
+    return s.n_steps, time.perf_counter() - t0
+
+
+def user_controllers(plan: Plan, builtin_steps_per_s: float) -> dict[str, Any]:
+    """Ticks/s of a no-op Python controller at 1 kHz; compiled/built-in steps/s ratio."""
+    ticks, py_s = _median_after_warmup(partial(time_controller_loop, NoopController(),
+                                               plan.horizons_s[0]), plan.repetitions)
+    steps, c_s = _median_after_warmup(partial(time_controller_loop,
+                                              compiled_autopilot(REFERENCE_CONTROLLER),
+                                              plan.duration_s), plan.repetitions)
+    return {"python_duration_s": plan.horizons_s[0], "python_ticks": ticks,
+            "python_loop_s": py_s, "python_ticks_per_s": ticks / py_s,
+            "compiled_controller": REFERENCE_CONTROLLER, "compiled_steps_per_s": steps / c_s,
+            "builtin_steps_per_s": builtin_steps_per_s,
+            "compiled_ratio": steps / c_s / builtin_steps_per_s}
 
 
 def time_simulate(controller: str, duration: float) -> tuple[int, float]:
@@ -393,6 +483,8 @@ def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
         "warm_start_s": r["first_call"]["warm_process_s"],
         "horizon_cost_spread": _spread([h["ns_per_step"] for h in r["horizons"]]),
         "batch_cost_spread": _spread([b["s_per_run"] for b in r["batch"]]),
+        "python_controller_ticks_per_s": r["user_controllers"]["python_ticks_per_s"],
+        "compiled_controller_ratio": r["user_controllers"]["compiled_ratio"],
         "reproduce_cold_s": r["reproduce"]["cold_s"],
         "reproduce_warm_s": r["reproduce"]["warm_s"],
     }
@@ -432,6 +524,9 @@ def run(quick: bool = False) -> dict[str, Any]:
     }
     _progress("closed loop")
     r["closed_loop"] = closed_loop(plan)
+    _progress("user controllers")
+    r["user_controllers"] = user_controllers(
+        plan, r["closed_loop"][REFERENCE_CONTROLLER]["steps_per_s"])
     _progress("plain Python")
     r["plain_python"] = plain_python(plan, r["closed_loop"][REFERENCE_CONTROLLER]["steps_per_s"])
     _progress("first call (empty numba cache, then warm)")
@@ -470,6 +565,14 @@ def format_table(r: dict[str, Any]) -> str:
         lines.append(f"  {c:<24}{v['loop_s']:9.3f}{_n(v['steps_per_s']):>12}"
                      f"{v['simulate_s']:17.3f}{_n(v['simulate_steps_per_s']):>12}")
     py = r["plain_python"]
+    uc = r["user_controllers"]
+    lines += [
+        f"  {uc['compiled_controller'] + ' compiled':<24}{'':9}"
+        f"{_n(uc['compiled_steps_per_s']):>12}   (CompiledController; "
+        f"{uc['compiled_ratio']:.2f} of the built-in)",
+        f"  no-op Python controller, {uc['python_duration_s']:g} s{'':<1}"
+        f"{uc['python_loop_s']:6.3f}{_n(uc['python_ticks_per_s']):>12}   (ticks/s at 1 kHz)",
+    ]
     lines += [
         f"  plain Python, {py['duration_s']:g} s{'':<8}{py['loop_s']:9.3f}"
         f"{_n(py['steps_per_s']):>12}   (NUMBA_DISABLE_JIT=1; speed-up {py['speedup']:,.0f}x)",
