@@ -312,3 +312,46 @@ def test_runs_are_deterministic(short_run):
     xr.testing.assert_identical(again, short_run)
     for name in again.data_vars:
         np.testing.assert_array_equal(again[name].values, short_run[name].values)
+
+
+# ------------------------------------------------------------------ rudder dead time
+
+
+@pytest.mark.parametrize("dead_time", [0.05, 0.3])
+def test_rudder_dead_time_delays_a_rudder_step_exactly(dead_time):
+    # the same open-loop run with and without the dead time: the rudder angle with it is
+    # the one without it, shifted by exactly dead_time (a pure transport delay before the
+    # lag and the slew limit), and zero before
+    base = uph.simulate("rudder-step", duration=6.0, log_rate_hz=1000.0)
+    late = uph.simulate("rudder-step", duration=6.0, log_rate_hz=1000.0,
+                        overrides={"rudder.dead_time": dead_time})
+    n = int(round(dead_time / 1e-3))
+    assert np.all(late.delta.values[: n + 1] == 0.0)
+    np.testing.assert_allclose(late.delta.values[n:], base.delta.values[: base.time.size - n],
+                               rtol=0, atol=1e-12)
+    # the command is logged when the controller gives it, not when the actuator sees it
+    np.testing.assert_array_equal(late.delta_cmd.values, base.delta_cmd.values)
+
+
+def test_dead_time_is_a_boat_key_with_a_default():
+    assert uph.params.load("paper").rudder.dead_time == 0.0
+    p = uph.params.load("paper", {"rudder.dead_time": 0.2})
+    assert p.rudder.dead_time == pytest.approx(0.2)
+    with pytest.raises(ParameterError, match=r"rudder.dead_time = -1: allowed range \[0, 10\]"):
+        uph.params.load("paper", {"rudder.dead_time": -1})
+
+
+# ------------------------------------------------------- errors computed by the loop
+
+
+def test_loop_errors_match_the_builtin_controllers_own():
+    # the loop computes wrap(psi_ref - psi) and u_ref - u for every controller; for a
+    # built-in at its tick rate they equal the autopilot's own diagnostics
+    from uph.sim.simulate import _run
+
+    run = _run("paper-step", "ptsmc-2nd", "paper", 1e-3, None, 5.0, 100.0)
+    ds = uph.simulate("paper-step", controller="ptsmc-2nd", duration=5.0)
+    i = uph.control.autopilot.DIAG_NAMES.index("heading_error")
+    np.testing.assert_allclose(ds.heading_error.values, run.logs.diag[: run.n_logged, i],
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(ds.surge_error.values, ds.u_ref.values - ds.u.values)

@@ -128,6 +128,7 @@ def _cmd_list(args: argparse.Namespace) -> int:
     from uph.params.schema import CHOICE_DOCS, CHOICES
     from uph.scenarios import SCENARIOS
     from uph.sim import MODELS
+    from uph.units import TO_SI
 
     print("scenarios:")
     for sc in SCENARIOS.values():
@@ -140,13 +141,24 @@ def _cmd_list(args: argparse.Namespace) -> int:
     for m in MODELS:
         print(f"  {m:<18} {_model_doc(m)}")
     print("parameter keys (values in the unit shown; --set KEY=VALUE uses that unit):")
+    print("  A boat key (any section but [controller]) given with --set, [vary] or [grid]")
+    print("  changes the simulated boat only: the controller is built from the nominal set")
+    print("  (the model or --config). design.KEY (e.g. design.rudder.t_d) changes what the")
+    print("  controller believes. controller.* keys (gains, rate) are read by the controller")
+    print("  alone: with or without the prefix they change the controller.")
+    print("  A value inside the allowed range but outside the plausible one runs, with a")
+    print("  warning (often a unit slip, e.g. rudder.delta_max = 0.52 given in deg).")
     print(f"  {'key':<28} {'unit':<10} " + " ".join(f"{m:>12}" for m in MODELS) + "  meaning")
     for section, specs in SCHEMA.items():
         for key, spec in specs.items():
             dotted = f"{section}.{key}"
             entry = sets[MODELS[0]].entries[dotted]
             vals = " ".join(f"{sets[m].entries[dotted].value:>12.6g}" for m in MODELS)
-            print(f"  {dotted:<28} {entry.unit:<10} {vals}  {spec.doc}")
+            factor = TO_SI[entry.unit]
+            ranges = f"allowed {spec.range_text(entry.unit, factor)}"
+            if spec.plausible is not None:
+                ranges += f", plausible {spec.plausible_text(entry.unit, factor)}"
+            print(f"  {dotted:<28} {entry.unit:<10} {vals}  {spec.doc} ({ranges})")
     for section, choices in CHOICES.items():
         for key in choices:
             dotted = f"{section}.{key}"
