@@ -318,3 +318,66 @@ def test_to_dict_is_flat_si_and_complete(paper_params):
         assert all(isinstance(v, (float, str)) for v in section.values())
     assert uph.params.Hull(**d["hull"]) == paper_params.hull
     assert json.loads(json.dumps(d)) == d
+
+
+# ---------------------------------------------------------- plausible ranges, defaults
+
+
+def test_implausible_value_runs_with_one_warning_line(paper_params, capsys):
+    # 0.52 deg: a rudder limit given in radians where the set's unit is degrees
+    p = paper_params.replace({"rudder.delta_max": 0.52})
+    assert p.rudder.delta_max == pytest.approx(0.52 * math.pi / 180)
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "rudder.delta_max = 0.52 deg" in err and "plausible range [5, 45] deg" in err
+    paper_params.replace({"rudder.delta_max": 0.52})  # once per key and value
+    assert capsys.readouterr().err == ""
+
+
+def test_shipped_sets_are_plausible(capsys):
+    for name in NAMED_SETS:
+        p = load(name)
+        for section, specs in SCHEMA.items():
+            for key, spec in specs.items():
+                assert spec.is_plausible(float(p.get(f"{section}.{key}"))), (name, key)
+        assert spec.plausible is None or spec.contains(spec.plausible[0])
+    assert capsys.readouterr().err == ""
+
+
+def test_plausible_ranges_lie_inside_the_allowed_ones():
+    for specs in SCHEMA.values():
+        for spec in specs.values():
+            if spec.plausible is not None:
+                lo, hi = spec.plausible
+                assert lo <= hi and spec.contains(lo) and spec.contains(hi)
+
+
+def test_unknown_key_suggests_the_closest(paper_params, tmp_path):
+    with pytest.raises(ParameterError, match="did you mean 'rudder.t_d'"):
+        paper_params.replace({"rudder.t_dd": 1.0})
+    f = tmp_path / "b.toml"
+    f.write_text('base = "paper"\n[rudder]\ndelta_mx = 20.0\n')
+    with pytest.raises(ParameterError, match="did you mean 'rudder.delta_max'"):
+        load(f)
+
+
+def test_a_key_with_a_default_may_be_omitted(tmp_path):
+    # a complete file written before rudder.dead_time existed still loads (default 0)
+    text = (uph.params.loader.resources.files("uph.params") / "data" / "paper.toml"
+            ).read_text("utf-8")
+    text = "\n".join(line for line in text.splitlines() if not line.startswith("dead_time"))
+    f = tmp_path / "old.toml"
+    f.write_text(text)
+    p = load(f)
+    assert p.rudder.dead_time == 0.0 and p.entries["rudder.dead_time"].source == "default"
+
+
+def test_no_import_circle_between_loader_and_sets():
+    import ast
+    import inspect
+
+    import uph.params.sets as sets
+
+    tree = ast.parse(inspect.getsource(sets))
+    imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+    assert "uph.params.loader" not in imported

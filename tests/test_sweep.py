@@ -441,11 +441,62 @@ def test_keep_trajectories_writes_every_run(tmp_path: Path) -> None:
     out = tmp_path / "traj"
     res = run_study(study, out, workers=1, progress=False)
     files = sorted((out / "trajectories").glob("run-*.nc"))
-    assert len(files) == res.counts["ok"] > 0
     df = _read(out)
+    # a run repeating an earlier one (ptsmc-2nd does not read controller.c_r4) has none
+    repeats = int(df["message"].str.startswith("same as run").sum())
+    assert repeats == 6 and len(files) == res.counts["ok"] - repeats > 0
     first = df[df["status"] == "ok"].iloc[0]
     with xr.open_dataset(out / "trajectories" / f"run-{int(first['run_index']):06d}.nc",
                          engine="scipy") as ds:
         assert float(ds.time[-1]) == pytest.approx(study.duration)
         e_max = float(abs(ds.heading_error).max()) * 180.0 / 3.141592653589793
     assert first["heading_max_abs_error_deg"] == pytest.approx(e_max, rel=1e-4)
+
+
+# ------------------------------------------------- user controllers, keys not read
+
+USER_STUDY = """\
+scenario = "paper-step"
+controllers = ["ptsmc-2nd", "test_user_controller:pd"]
+samples = 2
+seed = 3
+duration = 2.0
+chunk_size = 3
+
+[vary]
+"rudder.t_d" = { uniform = [0.6, 1.2] }
+
+[grid]
+"controller.c_r4" = [0, 10]
+"""
+
+
+def test_keys_a_controller_does_not_read_are_found_and_not_rerun() -> None:
+    s = loads_study(USER_STUDY)
+    # ptsmc-2nd has no prescribed-performance term; a Python object is assumed to read all
+    assert s.unread_keys == {"ptsmc-2nd": ("controller.c_r4",),
+                             "test_user_controller:pd": ()}
+    # run = (sample * 2 + grid point) * 2 + controller
+    assert [s.canonical_run(i) for i in range(s.n_runs)] == [0, 1, 0, 3, 4, 5, 4, 7]
+
+
+def test_a_user_controller_in_a_local_sweep(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    here = str(Path(__file__).parent)
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([here, *sys.path]))  # the workers'
+    study = _write(tmp_path / "user.toml", USER_STUDY)
+    out = tmp_path / "out"
+    rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert rc == 0, err
+    assert err.count("ptsmc-2nd does not read controller.c_r4") == 1
+    df = _read(out)
+    assert (df["status"] == "ok").all(), df["message"].tolist()
+    repeats = df["message"].str.startswith("same as run")
+    assert df.loc[repeats, "run_index"].tolist() == [2, 6]
+    for i, j in ((2, 0), (6, 4)):
+        a, b = df.iloc[i], df.iloc[j]
+        assert a["controller"] == b["controller"] == "ptsmc-2nd"
+        assert a["heading_itae_deg_s"] == b["heading_itae_deg_s"] > 0
+    user = df[df["controller"] == "test_user_controller:pd"]
+    assert len(user) == 4 and user["heading_itae_deg_s"].gt(0).all()
