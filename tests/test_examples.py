@@ -49,3 +49,23 @@ def test_study_example_is_valid():
 
     study = load_study(EXAMPLES / "study.toml")
     assert study.n_runs == 20 * 4 * 2
+
+
+def test_my_controller_example_runs_both_variants(capsys, monkeypatch):
+    # examples/my_controller.py: the Python and the compiled PD give the same run, settle
+    # the paper-step heading step and respect the rudder limit; the CLI runs it by path
+    mod = runpy.run_path(str(EXAMPLES / "my_controller.py"), run_name="my_controller")
+    out = mod["main"](duration=60.0)
+    py, comp = out["python"]["ds"], out["compiled"]["ds"]
+    assert comp.attrs["controller_kind"] == "compiled" and py.attrs["controller_kind"] == "python"
+    np.testing.assert_allclose(py.psi.values, comp.psi.values, rtol=0, atol=1e-12)
+    last = py.time.values > 50.0
+    assert np.abs(py.heading_error.values[last]).max() < 0.5 * DEG
+    assert np.all(np.abs(py.delta.values) <= 30.0 * DEG)
+    assert "compiled: max |e|" in capsys.readouterr().out
+    from uph.cli import main
+
+    monkeypatch.syspath_prepend(str(EXAMPLES))
+    assert main(["run", "paper-step", "--controller", "my_controller:make_pd_compiled",
+                 "--set", "rudder.t_d=1.8"]) == 0
+    assert "paper-step / my_controller:make_pd_compiled / paper" in capsys.readouterr().out
