@@ -1,6 +1,7 @@
 """Controllers: the paper's sliding-mode autopilots (Sec. 3), the controller protocol every
 controller follows (built-in or a user's), and the registry of controller ids."""
 
+from uph.control.check import check_controller
 from uph.control.protocol import (
     KERNEL_SIGNATURE,
     ActuatorLimits,
@@ -25,7 +26,6 @@ from uph.control.registry import (
     make,
     register,
 )
-from uph.control.check import check_controller
 
 __all__ = [
     "BUILTIN_SPECS",

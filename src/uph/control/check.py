@@ -88,7 +88,7 @@ def _ticks(p: Params, rate_hz: float) -> list[tuple[Measurement, Reference]]:
         t = i / rate_hz
         eta = [u * t, 0.0, 0.0, 0.0, 0.0, 0.01 * i]
         nu = [u, 0.0, 0.0, 0.0, 0.0, 0.01]
-        out.append((Measurement(t=t, eta=eta, nu=nu, delta=0.0),
+        out.append((Measurement(t=t, eta=np.array(eta), nu=np.array(nu), delta=0.0),
                     Reference(u_d=u, psi_d=0.5)))
     return out
 

@@ -381,7 +381,8 @@ def _behaviour(controller: str, p_design: Any) -> Any:
         t += float(rng.uniform(1e-3, 2.0))
         eta = [0.0, 0.0, 0.0, *rng.uniform(-0.3, 0.3, 2), rng.uniform(-1.0, 1.0)]
         nu = [rng.uniform(3.0, 12.0), *rng.uniform(-0.5, 0.5, 5)]
-        m = Measurement(t=t, eta=eta, nu=nu, delta=float(rng.uniform(-0.4, 0.4)))
+        m = Measurement(t=t, eta=np.array(eta), nu=np.array(nu),
+                        delta=float(rng.uniform(-0.4, 0.4)))
         r = Reference(u_d=float(rng.uniform(5.0, 10.0)), psi_d=float(rng.uniform(-1.0, 1.0)),
                       u_d_dot=float(rng.normal()), psi_d_dot=float(rng.normal()),
                       psi_d_ddot=float(rng.normal()), psi_d_dddot=float(rng.normal()))
