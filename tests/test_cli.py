@@ -109,3 +109,35 @@ def test_diverged_run_exits_1(capsys):
     assert code == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "diverged" in err[0]
+
+
+def test_list_shows_plausible_ranges_and_the_design_rule(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.strip().startswith("rudder.delta_max"))
+    assert "allowed (0, 90) deg" in line and "plausible [5, 45] deg" in line
+    assert "design.KEY" in out and "rudder.dead_time" in out
+
+
+def test_implausible_set_warns_and_runs(capsys):
+    assert main(["run", "paper-step", "--controller", "ptsmc-2nd",
+                 "--set", "rudder.delta_max=0.52"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) <= 1  # once per process: an earlier test may have warned already
+    assert all("rudder.delta_max = 0.52 deg" in e and "plausible" in e for e in err)
+
+
+def test_unknown_set_key_suggests_the_closest(capsys):
+    assert main(["run", "paper-step", "--set", "rudder.td=1.0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "did you mean 'rudder.t_d'" in err
+
+
+def test_design_set_runs_and_bad_design_key_exits_2(tmp_path, capsys):
+    out = tmp_path / "a.nc"
+    assert main(["run", "paper-step", "--controller", "ptsmc-2nd", "--set", "rudder.t_d=1.8",
+                 "--set", "design.rudder.t_d=1.8", "--out", str(out)]) == 0
+    assert out.is_file()
+    capsys.readouterr()
+    assert main(["run", "paper-step", "--set", "design.rudder.t_dd=1.8"]) == 2
+    assert "did you mean 'design.rudder.t_d'" in capsys.readouterr().err

@@ -500,3 +500,21 @@ def test_a_user_controller_in_a_local_sweep(tmp_path: Path, monkeypatch: pytest.
         assert a["heading_itae_deg_s"] == b["heading_itae_deg_s"] > 0
     user = df[df["controller"] == "test_user_controller:pd"]
     assert len(user) == 4 and user["heading_itae_deg_s"].gt(0).all()
+
+
+def test_design_keys_in_a_study_change_what_the_controller_believes() -> None:
+    s = loads_study('scenario = "paper-step"\ncontrollers = ["ptsmc-2nd"]\nsamples = 2\n'
+                    'duration = 1.0\n[vary]\n"rudder.t_d" = { uniform = [0.6, 1.2] }\n'
+                    '[grid]\n"design.rudder.t_d" = [0.9, 1.8]\n')
+    assert s.param_keys == ("rudder.t_d", "design.rudder.t_d")
+    assert s.unread_keys == {"ptsmc-2nd": ()}  # the lag is in its model inversion
+    from uph.studies.sweep import run_one
+
+    a, b = run_one(s, 0), run_one(s, 1)
+    assert a["status"] == b["status"] == "ok" and a["rudder.t_d"] == b["rudder.t_d"]
+    assert a["heading_itae_deg_s"] != b["heading_itae_deg_s"]
+    with pytest.raises(ParameterError, match="did you mean 'design.rudder.t_d'"):
+        loads_study('scenario = "paper-step"\ncontrollers = ["ptsmc-2nd"]\nsamples = 2\n'
+                    '[grid]\n"design.rudder.td" = [0.9, 1.8]\n')
+    with pytest.raises(ParameterError, match="cannot import 'no_such_mod'"):
+        loads_study('scenario = "paper-step"\ncontrollers = ["no_such_mod:x"]\nsamples = 2\n')
