@@ -30,7 +30,7 @@ HORIZON_KEYS = {"duration_s", "steps", "loop_s", "steps_per_s", "ns_per_step"}
 BATCH_KEYS = {"runs", "workers", "wall_s", "s_per_run", "steps_per_s"}
 TARGET_KEYS = {"id", "description", "unit", "relation", "limit", "measured", "met"}
 TOP_KEYS = {"schema_version", "uph_version", "quick", *SECTION_KEYS, "closed_loop", "horizons",
-            "batch", "reproduce", "targets", "all_targets_met"}
+            "batch", "reproduce", "targets", "all_targets_met", "user_controllers"}
 
 
 @pytest.fixture(scope="module")
@@ -120,3 +120,14 @@ def test_table_names_every_section_and_target(results):
     for word in ("closed loop", "plain Python", "horizons", "first call", "memory",
                  "parallel", "batch", *bench.CONTROLLERS, *(t.id for t in bench.TARGETS)):
         assert word in table
+
+
+def test_user_controller_figures(results):
+    uc = results["user_controllers"]
+    assert uc["python_ticks"] == round(uc["python_duration_s"] * 1000)  # ticks at 1 kHz
+    for key in ("python_ticks_per_s", "compiled_steps_per_s", "builtin_steps_per_s",
+                "compiled_ratio"):
+        assert _positive(uc[key]), key
+    assert uc["compiled_ratio"] == pytest.approx(uc["compiled_steps_per_s"]
+                                                 / uc["builtin_steps_per_s"])
+

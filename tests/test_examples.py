@@ -54,8 +54,10 @@ def test_study_example_is_valid():
 def test_my_controller_example_runs_both_variants(capsys, monkeypatch):
     # examples/my_controller.py: the Python and the compiled PD give the same run, settle
     # the paper-step heading step and respect the rudder limit; the CLI runs it by path
-    mod = runpy.run_path(str(EXAMPLES / "my_controller.py"), run_name="my_controller")
-    out = mod["main"](duration=60.0)
+    import importlib
+
+    monkeypatch.syspath_prepend(str(EXAMPLES))  # imported as a module (numba caches its kernel)
+    out = importlib.import_module("my_controller").main(duration=60.0)
     py, comp = out["python"]["ds"], out["compiled"]["ds"]
     assert comp.attrs["controller_kind"] == "compiled" and py.attrs["controller_kind"] == "python"
     np.testing.assert_allclose(py.psi.values, comp.psi.values, rtol=0, atol=1e-12)
@@ -65,7 +67,6 @@ def test_my_controller_example_runs_both_variants(capsys, monkeypatch):
     assert "compiled: max |e|" in capsys.readouterr().out
     from uph.cli import main
 
-    monkeypatch.syspath_prepend(str(EXAMPLES))
     assert main(["run", "paper-step", "--controller", "my_controller:make_pd_compiled",
                  "--set", "rudder.t_d=1.8"]) == 0
     assert "paper-step / my_controller:make_pd_compiled / paper" in capsys.readouterr().out

@@ -324,13 +324,14 @@ def test_to_dict_is_flat_si_and_complete(paper_params):
 
 
 def test_implausible_value_runs_with_one_warning_line(paper_params, capsys):
-    # 0.52 deg: a rudder limit given in radians where the set's unit is degrees
-    p = paper_params.replace({"rudder.delta_max": 0.52})
-    assert p.rudder.delta_max == pytest.approx(0.52 * math.pi / 180)
+    # 0.5236 deg: a rudder limit given in radians where the set's unit is degrees (a value
+    # no other test uses: the warning comes once per key and value in a process)
+    p = paper_params.replace({"rudder.delta_max": 0.5236})
+    assert p.rudder.delta_max == pytest.approx(0.5236 * math.pi / 180)
     err = capsys.readouterr().err
     assert err.count("\n") == 1
-    assert "rudder.delta_max = 0.52 deg" in err and "plausible range [5, 45] deg" in err
-    paper_params.replace({"rudder.delta_max": 0.52})  # once per key and value
+    assert "rudder.delta_max = 0.5236 deg" in err and "plausible range [5, 45] deg" in err
+    paper_params.replace({"rudder.delta_max": 0.5236})  # once per key and value
     assert capsys.readouterr().err == ""
 
 

@@ -164,7 +164,12 @@ def test_end_to_end_on_a_local_cluster(reference: tuple[Path, pd.DataFrame, str]
     assert f"study {study.study_id}: {N_RUNS} runs ({N_RUNS} ok" in stdout
     assert list(df.columns) == COLUMNS
     assert len(df) == N_RUNS and list(df["run_index"]) == list(range(N_RUNS))
-    assert set(df["status"]) == {"ok"} and (df["message"] == "").all()
+    assert set(df["status"]) == {"ok"}
+    # ptsmc-2nd does not read controller.c_r4: its runs at c_r4 = 10 repeat those at 0
+    repeats = df["message"] != ""
+    assert (df.loc[repeats, "controller"] == "ptsmc-2nd").all() and repeats.sum() == 6
+    assert (df.loc[repeats, "controller.c_r4"] == 10.0).all()
+    assert df.loc[repeats, "message"].str.startswith("same as run").all()
     assert (df["study_id"] == study.study_id).all()
     assert df[list(METRIC_COLUMNS[:3])].notna().all().all()
     assert df["rudder.t_d"].between(0.5, 1.8).all() and (df["hull.m"] >= 15.0).all()

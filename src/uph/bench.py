@@ -609,7 +609,7 @@ def format_table(r: dict[str, Any]) -> str:
     for t in r["targets"]:
         mark = {True: "ok  ", False: "MISS", None: "n/a "}[t["met"]]
         value = "-" if t["measured"] is None else f"{t['measured']:,.3g}"
-        lines.append(f"  [{mark}] {t['id']:<22} {value:>10} {t['relation']} {t['limit']:,.3g}"
+        lines.append(f"  [{mark}] {t['id']:<29} {value:>10} {t['relation']} {t['limit']:,.3g}"
                      f" {t['unit']:<8} {t['description']}")
     return "\n".join(lines)
 
