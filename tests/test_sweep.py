@@ -523,3 +523,25 @@ def test_design_keys_in_a_study_change_what_the_controller_believes() -> None:
                     '[grid]\n"design.rudder.td" = [0.9, 1.8]\n')
     with pytest.raises(ParameterError, match="cannot import 'no_such_mod'"):
         loads_study('scenario = "paper-step"\ncontrollers = ["no_such_mod:x"]\nsamples = 2\n')
+
+
+def test_boats_repeated_for_every_controller_count_once_in_the_wins() -> None:
+    from uph.studies.summary import _wins
+
+    s = loads_study('scenario = "paper-step"\ncontrollers = ["ptsmc-2nd", "tsmc-2nd"]\n'
+                    'samples = 1\n[grid]\n"controller.c_r4" = [0, 5, 10]\n')
+    assert s.unread_keys == {"ptsmc-2nd": ("controller.c_r4",),
+                             "tsmc-2nd": ("controller.c_r4",)}
+    rows = []
+    for i in range(s.n_runs):
+        spec = s.run(i)
+        same = s.canonical_run(i)
+        rows.append({"sample": spec.sample, "controller": spec.controller, **spec.values,
+                     "status": "ok", "message": "" if same == i else f"same as run {same} (x)",
+                     "heading_itae_deg_s": 2.0})
+    df = pd.DataFrame(rows)
+    # the first boat counts; the two that repeat it for both controllers do not (their
+    # metrics are set apart here only to show that they are left out)
+    df.loc[(df["controller"] == "tsmc-2nd") & (df["message"] == ""), "heading_itae_deg_s"] = 1.0
+    df.loc[(df["controller"] == "tsmc-2nd") & (df["message"] != ""), "heading_itae_deg_s"] = 3.0
+    assert _wins(df, s) == {"tsmc-2nd": 1.0, "ptsmc-2nd": 0.0}

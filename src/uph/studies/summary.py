@@ -147,6 +147,10 @@ def _wins(runs: pd.DataFrame, study: Study) -> dict[str, float]:
         return {}
     boat = ["sample", *study.grid_keys]
     ok = runs[runs["status"] == "ok"]
+    # a boat on which every controller's row repeats an earlier run (keys none of them
+    # reads) is a comparison already counted: leave it out
+    repeat = ok["message"].str.startswith("same as run")
+    ok = ok[~repeat.groupby([ok[k] for k in boat], sort=False).transform("all")]
     complete = ok.groupby(boat, sort=False)["controller"].transform("count") == len(
         study.controllers)
     ok = ok[complete & ok[ITAE].notna()]
