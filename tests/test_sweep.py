@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import logging
 import os
 import signal
@@ -545,3 +546,14 @@ def test_boats_repeated_for_every_controller_count_once_in_the_wins() -> None:
     df.loc[(df["controller"] == "tsmc-2nd") & (df["message"] == ""), "heading_itae_deg_s"] = 1.0
     df.loc[(df["controller"] == "tsmc-2nd") & (df["message"] != ""), "heading_itae_deg_s"] = 3.0
     assert _wins(df, s) == {"tsmc-2nd": 1.0, "ptsmc-2nd": 0.0}
+
+
+def test_a_controller_raising_mid_run_is_an_error_row() -> None:
+    from uph.studies.sweep import run_one
+
+    s = loads_study('scenario = "paper-step"\ncontrollers = ["test_user_controller:raises_late"]'
+                    '\nsamples = 1\nduration = 1.0\n')
+    row = run_one(s, 0)
+    assert row["status"] == "error" and "t = 0.500 s" in row["message"]
+    assert "RuntimeError: sensor timeout" in row["message"]
+    assert all(math.isnan(row[c]) for c in METRIC_COLUMNS)
