@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import io
 import json
-import math
 import logging
+import math
 import os
 import signal
 import subprocess
