@@ -136,6 +136,8 @@ def _cmd_list(args: argparse.Namespace) -> int:
     print("controllers:")
     for c in CONTROLLERS.values():
         print(f"  {c.id:<18} {c.paper_name:<12} {c.description}")
+    print(f"  {'package.module:attr':<18} {'':<12} your own controller (an object with "
+          "initial_state() and step(), or a callable taking the nominal Params)")
     print("models:")
     sets = {m: load(m) for m in MODELS}
     for m in MODELS:
