@@ -30,7 +30,8 @@ HORIZON_KEYS = {"duration_s", "steps", "loop_s", "steps_per_s", "ns_per_step"}
 BATCH_KEYS = {"runs", "workers", "wall_s", "s_per_run", "steps_per_s"}
 TARGET_KEYS = {"id", "description", "unit", "relation", "limit", "measured", "met"}
 TOP_KEYS = {"schema_version", "uph_version", "quick", *SECTION_KEYS, "closed_loop", "horizons",
-            "batch", "reproduce", "targets", "all_targets_met", "gym"}
+            "batch", "reproduce", "targets", "all_targets_met", "gym",
+            "user_controllers"}
 GYM_KEYS = {"env_id", "control_rate_hz", "rk4_steps_per_env_step", "episode_s", "env_steps",
             "seconds", "env_steps_per_s"}
 
@@ -130,3 +131,14 @@ def test_gym_section(results):
     assert set(gym) == GYM_KEYS and gym["rk4_steps_per_env_step"] == 20
     assert gym["env_steps"] == round(bench.QUICK.duration_s * gym["control_rate_hz"])
     assert _positive(gym["env_steps_per_s"])
+
+
+def test_user_controller_figures(results):
+    uc = results["user_controllers"]
+    assert uc["python_ticks"] == round(uc["python_duration_s"] * 1000)  # ticks at 1 kHz
+    for key in ("python_ticks_per_s", "compiled_steps_per_s", "builtin_steps_per_s",
+                "compiled_ratio"):
+        assert _positive(uc[key]), key
+    assert uc["compiled_ratio"] == pytest.approx(uc["compiled_steps_per_s"]
+                                                 / uc["builtin_steps_per_s"])
+

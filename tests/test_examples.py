@@ -87,3 +87,24 @@ def test_every_example_runs_as_a_script(script, tmp_path, monkeypatch, capsys):
     except SystemExit as exc:
         assert exc.code in (0, None), f"{script.name} exited with {exc.code}"
     assert capsys.readouterr().out.strip(), f"{script.name} printed nothing"
+
+
+def test_my_controller_example_runs_both_variants(capsys, monkeypatch):
+    # examples/my_controller.py: the Python and the compiled PD give the same run, settle
+    # the paper-step heading step and respect the rudder limit; the CLI runs it by path
+    import importlib
+
+    monkeypatch.syspath_prepend(str(EXAMPLES))  # imported as a module (numba caches its kernel)
+    out = importlib.import_module("my_controller").main(duration=60.0)
+    py, comp = out["python"]["ds"], out["compiled"]["ds"]
+    assert comp.attrs["controller_kind"] == "compiled" and py.attrs["controller_kind"] == "python"
+    np.testing.assert_allclose(py.psi.values, comp.psi.values, rtol=0, atol=1e-12)
+    last = py.time.values > 50.0
+    assert np.abs(py.heading_error.values[last]).max() < 0.5 * DEG
+    assert np.all(np.abs(py.delta.values) <= 30.0 * DEG)
+    assert "compiled: max |e|" in capsys.readouterr().out
+    from uph.cli import main
+
+    assert main(["run", "paper-step", "--controller", "my_controller:make_pd_compiled",
+                 "--set", "rudder.t_d=1.8"]) == 0
+    assert "paper-step / my_controller:make_pd_compiled / paper" in capsys.readouterr().out

@@ -7,6 +7,7 @@ from __future__ import annotations
 import io
 import json
 import logging
+import math
 import os
 import signal
 import subprocess
@@ -164,7 +165,12 @@ def test_end_to_end_on_a_local_cluster(reference: tuple[Path, pd.DataFrame, str]
     assert f"study {study.study_id}: {N_RUNS} runs ({N_RUNS} ok" in stdout
     assert list(df.columns) == COLUMNS
     assert len(df) == N_RUNS and list(df["run_index"]) == list(range(N_RUNS))
-    assert set(df["status"]) == {"ok"} and (df["message"] == "").all()
+    assert set(df["status"]) == {"ok"}
+    # ptsmc-2nd does not read controller.c_r4: its runs at c_r4 = 10 repeat those at 0
+    repeats = df["message"] != ""
+    assert (df.loc[repeats, "controller"] == "ptsmc-2nd").all() and repeats.sum() == 6
+    assert (df.loc[repeats, "controller.c_r4"] == 10.0).all()
+    assert df.loc[repeats, "message"].str.startswith("same as run").all()
     assert (df["study_id"] == study.study_id).all()
     assert df[list(METRIC_COLUMNS[:3])].notna().all().all()
     assert df["rudder.t_d"].between(0.5, 1.8).all() and (df["hull.m"] >= 15.0).all()
@@ -441,11 +447,113 @@ def test_keep_trajectories_writes_every_run(tmp_path: Path) -> None:
     out = tmp_path / "traj"
     res = run_study(study, out, workers=1, progress=False)
     files = sorted((out / "trajectories").glob("run-*.nc"))
-    assert len(files) == res.counts["ok"] > 0
     df = _read(out)
+    # a run repeating an earlier one (ptsmc-2nd does not read controller.c_r4) has none
+    repeats = int(df["message"].str.startswith("same as run").sum())
+    assert repeats == 6 and len(files) == res.counts["ok"] - repeats > 0
     first = df[df["status"] == "ok"].iloc[0]
     with xr.open_dataset(out / "trajectories" / f"run-{int(first['run_index']):06d}.nc"
                          ) as ds:
         assert float(ds.time[-1]) == pytest.approx(study.duration)
         e_max = float(abs(ds.heading_error).max()) * 180.0 / 3.141592653589793
     assert first["heading_max_abs_error_deg"] == pytest.approx(e_max, rel=1e-4)
+
+
+# ------------------------------------------------- user controllers, keys not read
+
+USER_STUDY = """\
+scenario = "paper-step"
+controllers = ["ptsmc-2nd", "test_user_controller:pd"]
+samples = 2
+seed = 3
+duration = 2.0
+chunk_size = 3
+
+[vary]
+"rudder.t_d" = { uniform = [0.6, 1.2] }
+
+[grid]
+"controller.c_r4" = [0, 10]
+"""
+
+
+def test_keys_a_controller_does_not_read_are_found_and_not_rerun() -> None:
+    s = loads_study(USER_STUDY)
+    # ptsmc-2nd has no prescribed-performance term; a Python object is assumed to read all
+    assert s.unread_keys == {"ptsmc-2nd": ("controller.c_r4",),
+                             "test_user_controller:pd": ()}
+    # run = (sample * 2 + grid point) * 2 + controller
+    assert [s.canonical_run(i) for i in range(s.n_runs)] == [0, 1, 0, 3, 4, 5, 4, 7]
+
+
+def test_a_user_controller_in_a_local_sweep(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    here = str(Path(__file__).parent)
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([here, *sys.path]))  # the workers'
+    study = _write(tmp_path / "user.toml", USER_STUDY)
+    out = tmp_path / "out"
+    rc = cli.main(["sweep", str(study), "--out", str(out), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert rc == 0, err
+    assert err.count("ptsmc-2nd does not read controller.c_r4") == 1
+    df = _read(out)
+    assert (df["status"] == "ok").all(), df["message"].tolist()
+    repeats = df["message"].str.startswith("same as run")
+    assert df.loc[repeats, "run_index"].tolist() == [2, 6]
+    for i, j in ((2, 0), (6, 4)):
+        a, b = df.iloc[i], df.iloc[j]
+        assert a["controller"] == b["controller"] == "ptsmc-2nd"
+        assert a["heading_itae_deg_s"] == b["heading_itae_deg_s"] > 0
+    user = df[df["controller"] == "test_user_controller:pd"]
+    assert len(user) == 4 and user["heading_itae_deg_s"].gt(0).all()
+
+
+def test_design_keys_in_a_study_change_what_the_controller_believes() -> None:
+    s = loads_study('scenario = "paper-step"\ncontrollers = ["ptsmc-2nd"]\nsamples = 2\n'
+                    'duration = 1.0\n[vary]\n"rudder.t_d" = { uniform = [0.6, 1.2] }\n'
+                    '[grid]\n"design.rudder.t_d" = [0.9, 1.8]\n')
+    assert s.param_keys == ("rudder.t_d", "design.rudder.t_d")
+    assert s.unread_keys == {"ptsmc-2nd": ()}  # the lag is in its model inversion
+    from uph.studies.sweep import run_one
+
+    a, b = run_one(s, 0), run_one(s, 1)
+    assert a["status"] == b["status"] == "ok" and a["rudder.t_d"] == b["rudder.t_d"]
+    assert a["heading_itae_deg_s"] != b["heading_itae_deg_s"]
+    with pytest.raises(ParameterError, match="did you mean 'design.rudder.t_d'"):
+        loads_study('scenario = "paper-step"\ncontrollers = ["ptsmc-2nd"]\nsamples = 2\n'
+                    '[grid]\n"design.rudder.td" = [0.9, 1.8]\n')
+    with pytest.raises(ParameterError, match="cannot import 'no_such_mod'"):
+        loads_study('scenario = "paper-step"\ncontrollers = ["no_such_mod:x"]\nsamples = 2\n')
+
+
+def test_boats_repeated_for_every_controller_count_once_in_the_wins() -> None:
+    from uph.studies.summary import _wins
+
+    s = loads_study('scenario = "paper-step"\ncontrollers = ["ptsmc-2nd", "tsmc-2nd"]\n'
+                    'samples = 1\n[grid]\n"controller.c_r4" = [0, 5, 10]\n')
+    assert s.unread_keys == {"ptsmc-2nd": ("controller.c_r4",),
+                             "tsmc-2nd": ("controller.c_r4",)}
+    rows = []
+    for i in range(s.n_runs):
+        spec = s.run(i)
+        same = s.canonical_run(i)
+        rows.append({"sample": spec.sample, "controller": spec.controller, **spec.values,
+                     "status": "ok", "message": "" if same == i else f"same as run {same} (x)",
+                     "heading_itae_deg_s": 2.0})
+    df = pd.DataFrame(rows)
+    # the first boat counts; the two that repeat it for both controllers do not (their
+    # metrics are set apart here only to show that they are left out)
+    df.loc[(df["controller"] == "tsmc-2nd") & (df["message"] == ""), "heading_itae_deg_s"] = 1.0
+    df.loc[(df["controller"] == "tsmc-2nd") & (df["message"] != ""), "heading_itae_deg_s"] = 3.0
+    assert _wins(df, s) == {"tsmc-2nd": 1.0, "ptsmc-2nd": 0.0}
+
+
+def test_a_controller_raising_mid_run_is_an_error_row() -> None:
+    from uph.studies.sweep import run_one
+
+    s = loads_study('scenario = "paper-step"\ncontrollers = ["test_user_controller:raises_late"]'
+                    '\nsamples = 1\nduration = 1.0\n')
+    row = run_one(s, 0)
+    assert row["status"] == "error" and "t = 0.500 s" in row["message"]
+    assert "RuntimeError: sensor timeout" in row["message"]
+    assert all(math.isnan(row[c]) for c in METRIC_COLUMNS)

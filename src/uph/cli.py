@@ -95,7 +95,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
         model = args.model or "paper"
     else:
         raise ParameterError(f"--model '{args.model}' unknown (allowed: {', '.join(MODELS)})")
-    ds = simulate(args.scenario, controller=args.controller, model=model, dt=args.dt,
+    controller = args.controller
+    if controller is not None and ":" in controller:
+        # a user's controller: import it, build it from the nominal set and check it
+        # before the run, so bad input is one line and exit 2, with nothing written
+        from uph.control import check_controller
+        from uph.sim import nominal_params
+
+        check_controller(controller, nominal_params(model))
+    ds = simulate(args.scenario, controller=controller, model=model, dt=args.dt,
                   overrides=overrides or None)
     m = metrics(ds)
     h, s = m["heading"], m["surge"]
@@ -120,6 +128,7 @@ def _cmd_list(args: argparse.Namespace) -> int:
     from uph.params.schema import CHOICE_DOCS, CHOICES
     from uph.scenarios import SCENARIOS
     from uph.sim import MODELS
+    from uph.units import TO_SI
 
     print("scenarios:")
     for sc in SCENARIOS.values():
@@ -127,18 +136,31 @@ def _cmd_list(args: argparse.Namespace) -> int:
     print("controllers:")
     for c in CONTROLLERS.values():
         print(f"  {c.id:<18} {c.paper_name:<12} {c.description}")
+    print(f"  {'package.module:attr':<18} {'':<12} your own controller (an object with "
+          "initial_state() and step(), or a callable taking the nominal Params)")
     print("models:")
     sets = {m: load(m) for m in MODELS}
     for m in MODELS:
         print(f"  {m:<18} {_model_doc(m)}")
     print("parameter keys (values in the unit shown; --set KEY=VALUE uses that unit):")
+    print("  A boat key (any section but [controller]) given with --set, [vary] or [grid]")
+    print("  changes the simulated boat only: the controller is built from the nominal set")
+    print("  (the model or --config). design.KEY (e.g. design.rudder.t_d) changes what the")
+    print("  controller believes. controller.* keys (gains, rate) are read by the controller")
+    print("  alone: with or without the prefix they change the controller.")
+    print("  A value inside the allowed range but outside the plausible one runs, with a")
+    print("  warning (often a unit slip, e.g. rudder.delta_max = 0.52 given in deg).")
     print(f"  {'key':<28} {'unit':<10} " + " ".join(f"{m:>12}" for m in MODELS) + "  meaning")
     for section, specs in SCHEMA.items():
         for key, spec in specs.items():
             dotted = f"{section}.{key}"
             entry = sets[MODELS[0]].entries[dotted]
             vals = " ".join(f"{sets[m].entries[dotted].value:>12.6g}" for m in MODELS)
-            print(f"  {dotted:<28} {entry.unit:<10} {vals}  {spec.doc}")
+            factor = TO_SI[entry.unit]
+            ranges = f"allowed {spec.range_text(entry.unit, factor)}"
+            if spec.plausible is not None:
+                ranges += f", plausible {spec.plausible_text(entry.unit, factor)}"
+            print(f"  {dotted:<28} {entry.unit:<10} {vals}  {spec.doc} ({ranges})")
     for section, choices in CHOICES.items():
         for key in choices:
             dotted = f"{section}.{key}"
@@ -233,11 +255,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="simulate one scenario with one controller")
     run.add_argument("scenario")
-    run.add_argument("--controller", default=None, help="controller id (see `uph list`)")
+    run.add_argument("--controller", default=None,
+                     help="controller id (see `uph list`) or package.module:attr (an object "
+                     "with initial_state() and step(), or a callable taking the nominal "
+                     "Params and returning one)")
     run.add_argument("--model", default=None, help="paper (default) or physical")
     run.add_argument("--dt", type=_positive_float("--dt"), default=1e-3, help="RK4 step [s]")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a parameter, in the unit `uph list` shows")
+                     help="override a parameter, in the unit `uph list` shows: a boat key "
+                     "changes the simulated boat only, design.KEY what the controller is "
+                     "built from, controller.* the controller")
     run.add_argument("--config", default=None, help="parameter file (TOML) instead of --model")
     run.add_argument("--out", default=None, help="write the run as NetCDF (FILE.nc)")
     run.set_defaults(func=_cmd_run)

@@ -1,6 +1,7 @@
 """Controllers: the paper's sliding-mode autopilots (Sec. 3), the controller protocol every
 controller follows (built-in or a user's), and the registry of controller ids."""
 
+from uph.control.check import check_controller
 from uph.control.protocol import (
     KERNEL_SIGNATURE,
     ActuatorLimits,
@@ -41,6 +42,7 @@ __all__ = [
     "Measurement",
     "Reference",
     "build",
+    "check_controller",
     "controller_constants",
     "get_entry",
     "get_spec",
