@@ -35,7 +35,7 @@ def test_every_controller_runs(capsys):
 
 BAD = [
     (["run", "no-such-scenario", "--controller", "tsmc-2nd"], "scenario 'no-such-scenario'"),
-    (["run", "paper-step", "--controller", "pid"], "controller 'pid'"),
+    (["run", "paper-step", "--controller", "lqr"], "controller 'lqr'"),
     (["run", "paper-step", "--model", "fancy"], "model 'fancy'"),
     (["run", "paper-step", "--dt", "0"], "--dt"),
     (["run", "paper-step", "--dt", "-1"], "--dt"),

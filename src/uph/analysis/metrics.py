@@ -345,8 +345,10 @@ _OPTIONAL: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("surge", ("u", "u_ref")),
     ("rudder", ("delta",)),
     ("thrust", ("thrust",)),
-    ("prescribed bound", ("rho",)),
 )
+"""Optional groups whose absence :func:`metrics` reports in one warning line. The funnel
+``rho`` is not among them: only the prescribed-performance law has one, so its bound is
+simply null for every other controller."""
 
 
 def metrics(ds: Any) -> dict[str, Any]:
