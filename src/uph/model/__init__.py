@@ -13,11 +13,21 @@ from uph.model.planing import (
     total_moment,
     trim_moment,
 )
+from uph.model.planing_hull import (
+    Equilibrium,
+    equilibrium,
+    heave_pitch_matrices,
+    porpoising_margin,
+)
 from uph.model.plant import derivative, plant_constants, total_mass_matrix
 from uph.model.rigid_body import coriolis_matrix, inertia_about_origin, mass_matrix
 from uph.model.rudder import rudder_rate, rudder_yaw_moment
 
 __all__ = [
+    "Equilibrium",
+    "equilibrium",
+    "heave_pitch_matrices",
+    "porpoising_margin",
     "added_mass_matrix",
     "coriolis_matrix",
     "derivative",

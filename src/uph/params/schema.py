@@ -76,6 +76,7 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "x_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, forward"),
         "y_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, starboard"),
         "z_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, down"),
+        "L": Spec("m", **POS, doc="hull length (transom to bow), bounds the wetted keel"),
     },
     "planing": {
         "rho": Spec("kg/m^3", **POS, doc="water density"),
@@ -91,6 +92,8 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "a": Spec("m", doc="lever arm of D_f about the CG, eq (12)"),
         "c": Spec("m", doc="lever arm of N about the CG, eq (12)"),
         "f": Spec("m", doc="lever arm of T about the CG, eq (12)"),
+        "lcg": Spec("m", **POS, doc="longitudinal CG, forward of the transom (Savitsky)"),
+        "vcg": Spec("m", **NONNEG, doc="vertical CG, above the keel (Savitsky)"),
     },
     "resistance": {
         "R_1": Spec("N s/m", **NONNEG, doc="slope of the surge resistance, eq (64)"),
@@ -120,6 +123,8 @@ SCHEMA: dict[str, dict[str, Spec]] = {
     "thrust": {
         "min": Spec("N", doc="lowest thrust the propeller gives"),
         "max": Spec("N", **POS, doc="highest thrust the propeller gives"),
+        "l_T": Spec("m", **NONNEG, doc="thrust point, forward of the transom"),
+        "v_T": Spec("m", doc="thrust point, above the keel"),
     },
     "disturbance": {
         "pitch_coupling": Spec("1", lo=0.0, hi=1.0,

@@ -24,6 +24,8 @@ class Planing:
     a: float
     c: float
     f: float
+    lcg: float
+    vcg: float
 
 
 @dataclass(frozen=True)
@@ -40,6 +42,7 @@ class Hull:
     x_g: float
     y_g: float
     z_g: float
+    L: float
     planing: Planing | None = field(default=None, compare=False, repr=False)
     """The hull's Savitsky data (the same object as ``Params.planing``)."""
 
@@ -102,6 +105,8 @@ class Thrust:
 
     min: float
     max: float
+    l_T: float
+    v_T: float
 
 
 @dataclass(frozen=True)
