@@ -150,3 +150,27 @@ def test_bad_input() -> None:
             uph.model.equilibrium(paper, 10 * KNOT)
         except err as e:
             assert "\n" not in str(e)
+
+
+def test_mean_velocity_is_the_shared_helper() -> None:
+    """The kernel's inlined V_m equals uph.model.planing.mean_velocity_ratio: the friction of
+    hull_forces_full matches a recomputation through the helper."""
+    from uph.model.planing import mean_velocity_ratio
+
+    h = ph.hull_data_from(uph.params.load("physical"))
+    u, tau, z = 8.0, 2.5 * DEG, 0.08
+    L_K, L_C, x_s, lam = ph.wetted_lengths(z, tau, h)
+    drag, vert, _, normal, _ = ph.hull_forces_full(z, tau, u, h)
+    r_f_cos = drag - normal * math.sin(tau)
+    v_m = u * mean_velocity_ratio(lam, tau, h.beta)
+    s = (min(x_s, L_K) ** 2 * h.b / (2 * x_s) + h.b * L_C) / math.cos(h.beta)
+    c_f = 0.075 / (math.log10(v_m * lam * h.b / h.nu) - 2) ** 2
+    assert r_f_cos == pytest.approx(0.5 * h.rho * c_f * s * v_m**2 * math.cos(tau), rel=1e-9)
+
+
+def test_lift_finite_at_rest() -> None:
+    """Savitsky's 1/C_v^2 term is buoyancy: the lift is continuous down to U = 0."""
+    h = ph.hull_data_from(uph.params.load("physical"))
+    at_rest = ph.hull_forces(0.05, 2 * DEG, 0.0, h)[1]
+    assert at_rest > 0
+    assert ph.hull_forces(0.05, 2 * DEG, 1e-3, h)[1] == pytest.approx(at_rest, rel=1e-3)

@@ -30,7 +30,6 @@ import numpy as np
 
 from uph.errors import ParameterError
 from uph.jit import kernel
-from uph.model.planing import mean_velocity_ratio
 from uph.params.sets import Params
 from uph.units import DEG, KNOT
 
@@ -151,6 +150,63 @@ def wetted_lengths(z_wl: float, tau: float, h: HullData) -> tuple[float, float, 
 
 
 @kernel
+def hull_forces_full(z_wl: float, tau: float, U: float,
+                     h: HullData) -> tuple[float, float, float, float, float]:
+    """:func:`hull_forces` plus the lift's normal force [N] and its centre of pressure l_p
+    [m forward of the transom]."""
+    if tau < TAU_MIN:
+        tau = TAU_MIN
+    L_K, L_C, x_s, lam = wetted_lengths(z_wl, tau, h)
+    if L_K <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    if U < 0.0:
+        U = 0.0
+    cv2 = U * U / (h.g * h.b)
+    tau_deg = tau / DEG
+    beta_deg = h.beta / DEG
+    t11 = tau_deg**1.1
+    sq = math.sqrt(lam)
+    # C_L0 q b^2 with the 1/C_v^2 term written as buoyancy (finite at rest)
+    q = 0.5 * h.rho * U * U
+    lift0 = t11 * (0.012 * sq * q * h.b * h.b + 0.0055 * lam * lam * sq * 0.5 * h.rho * h.g
+                   * h.b**3)
+    if q > 0.0:
+        cl0 = lift0 / (q * h.b * h.b)
+        lift = (cl0 - 0.0065 * beta_deg * cl0**0.6) * q * h.b * h.b
+    else:  # at rest C_L0 -> inf and the deadrise term vanishes relative to it
+        lift = lift0
+    if lift < 0.0:
+        lift = 0.0
+    cos_t = math.cos(tau)
+    sin_t = math.sin(tau)
+    l_p = lam * h.b * (0.75 - 1.0 / (5.21 * cv2 / (lam * lam) + 2.39))
+    normal = lift / cos_t
+    drag = lift * sin_t / cos_t
+    vert = lift
+    moment = -normal * (h.lcg - l_p)
+    if U > 0.0:  # friction on the wetted bottom
+        cos_b = math.cos(h.beta)
+        x_dry = x_s if x_s < L_K else L_K
+        s1 = x_dry * x_dry * h.b / (2.0 * x_s * cos_b)
+        s2 = h.b * L_C / cos_b
+        # Savitsky's mean bottom velocity: uph.model.planing.mean_velocity_ratio written out
+        # to reuse tau^1.1 (a test checks the two agree)
+        c0 = 0.012 * sq * t11
+        v_m = U * math.sqrt(1.0 - (c0 - 0.0065 * beta_deg * c0**0.6) / (lam * cos_t))
+        rn = v_m * lam * h.b / h.nu
+        if rn < 1.0e4:
+            rn = 1.0e4
+        c_f = 0.075 / (math.log10(rn) - 2.0) ** 2
+        r_f = 0.5 * h.rho * c_f * (s1 + s2) * v_m * v_m
+        tan_b = math.tan(h.beta)
+        l_f = (h.b / 4.0 * tan_b * s2 + h.b / 6.0 * tan_b * s1) / (s1 + s2)
+        drag += r_f * cos_t
+        vert -= r_f * sin_t
+        moment += r_f * (l_f - h.vcg)
+    return drag, vert, moment, normal, l_p
+
+
+@kernel
 def hull_forces(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, float, float]:
     """Savitsky lift and friction on the bottom: (drag [N, aft], vertical [N, up], moment about
     the CG [N m, bow up]), earth-fixed horizontal/vertical axes.
@@ -166,44 +222,10 @@ def hull_forces(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, 
     with the ITTC-57 line C_f = 0.075 / (log10 Rn - 2)^2, Rn = V_m lambda b / nu, V_m of
     :func:`uph.model.planing.mean_velocity_ratio`), S the wetted bottom (dry-chine triangle plus
     wet-chine rectangle, over cos(beta)), acting at the height l_f above the keel of the
-    bottom's centroid. A hull out of the water (L_K = 0) or not moving gets no force.
+    bottom's centroid. The 1/C_v^2 (buoyancy) term is written as 0.0055 lambda^2.5 rho g b^3/2
+    so the force stays finite at rest; a hull out of the water (L_K = 0) gets none.
     """
-    if tau < TAU_MIN:
-        tau = TAU_MIN
-    L_K, L_C, x_s, lam = wetted_lengths(z_wl, tau, h)
-    if L_K <= 0.0 or U <= 0.0:
-        return 0.0, 0.0, 0.0
-    cv2 = U * U / (h.g * h.b)
-    tau_deg = tau / DEG
-    beta_deg = h.beta / DEG
-    cl0 = tau_deg**1.1 * (0.012 * math.sqrt(lam) + 0.0055 * lam**2.5 / cv2)
-    clb = cl0 - 0.0065 * beta_deg * cl0**0.6
-    if clb < 0.0:
-        clb = 0.0
-    q = 0.5 * h.rho * U * U
-    lift = clb * q * h.b * h.b
-    cos_t = math.cos(tau)
-    sin_t = math.sin(tau)
-    l_p = lam * h.b * (0.75 - 1.0 / (5.21 * cv2 / (lam * lam) + 2.39))
-    drag = lift * sin_t / cos_t
-    vert = lift
-    moment = -lift / cos_t * (h.lcg - l_p)
-    # friction on the wetted bottom
-    cos_b = math.cos(h.beta)
-    x_dry = x_s if x_s < L_K else L_K
-    s1 = x_dry * x_dry * h.b / (2.0 * x_s * cos_b)
-    s2 = h.b * L_C / cos_b
-    v_m = U * mean_velocity_ratio(lam, tau, h.beta)
-    rn = v_m * lam * h.b / h.nu
-    if rn < 1.0e4:
-        rn = 1.0e4
-    c_f = 0.075 / (math.log10(rn) - 2.0) ** 2
-    r_f = 0.5 * h.rho * c_f * (s1 + s2) * v_m * v_m
-    tan_b = math.tan(h.beta)
-    l_f = (h.b / 4.0 * tan_b * s2 + h.b / 6.0 * tan_b * s1) / (s1 + s2)
-    drag += r_f * cos_t
-    vert -= r_f * sin_t
-    moment += r_f * (l_f - h.vcg)
+    drag, vert, moment, _, _ = hull_forces_full(z_wl, tau, U, h)
     return drag, vert, moment
 
 

@@ -170,6 +170,12 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "eps0": Spec("1", **POS, hi=0.1, doc="C1 regularisation width of sig^alpha"),
         "rate_hz": Spec("Hz", **POS, hi=1e5, doc="controller sample rate (zero-order hold)"),
     },
+    "fin": {
+        "A_f": Spec("m^2", **NONNEG, doc="lateral area of the skeg / lower unit (thrust point)"),
+        "C_La": Spec("1", **NONNEG, doc="lift slope of that fin [1/rad]"),
+        "steers": Spec("1", lo=0.0, hi=1.0,
+                       doc="1: the lower unit turns with the thrust (outboard), 0: a fixed skeg"),
+    },
     "limits": {
         "tilt_max": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
                          doc="|roll| or |pitch| beyond this is divergence"),
@@ -177,11 +183,14 @@ SCHEMA: dict[str, dict[str, Spec]] = {
 }
 
 CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
+    "planing": {"hydrodynamics": ("paper", "savitsky")},
     "controller": {"gamma_rule": ("table", "theory"), "prescribed_sign": ("proof", "printed")},
 }
 """String-valued keys and their allowed values."""
 
 CHOICE_DOCS = {
+    "planing.hydrodynamics": "heave/pitch/surge/sway/yaw of the plant: the paper's constant "
+    "completions ('paper') or Savitsky-Faltinsen planing hydrodynamics ('savitsky', issue 10)",
     "controller.prescribed_sign": "sign of u_rpr, eq (62): +c_r4|Lambda| as its proof needs "
     "('proof') or -c_r4 Lambda as printed ('printed', E-F9)",
     "controller.gamma_rule": "gamma from Table 4 ('table') or gamma = 1 - 2p as the proof needs "

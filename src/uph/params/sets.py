@@ -26,6 +26,7 @@ class Planing:
     f: float
     lcg: float
     vcg: float
+    hydrodynamics: str = "paper"
 
 
 @dataclass(frozen=True)
@@ -165,6 +166,15 @@ class ControllerGains:
 
 
 @dataclass(frozen=True)
+class Fin:
+    """Skeg or outboard lower unit at the thrust point: its side force in sway and yaw."""
+
+    A_f: float
+    C_La: float
+    steers: float
+
+
+@dataclass(frozen=True)
 class Limits:
     """Envelope beyond which a simulation counts as diverged."""
 
@@ -183,6 +193,7 @@ SECTIONS: dict[str, type] = {
     "disturbance": Disturbance,
     "controller": ControllerGains,
     "limits": Limits,
+    "fin": Fin,
 }
 
 
@@ -214,6 +225,7 @@ class Params:
     disturbance: Disturbance
     controller: ControllerGains
     limits: Limits
+    fin: Fin
     entries: dict[str, Entry] = field(default_factory=dict, compare=False, repr=False)
 
     def get(self, key: str) -> float | str:
