@@ -49,6 +49,9 @@ domain (the run is flagged, the force is taken at TAU_MIN)."""
 TAU_VALID = (2.0 * DEG, 15.0 * DEG)
 """Savitsky's (1964) stated range of the lift equation in trim [rad]."""
 
+REF_SPEED = 10.0 * KNOT
+"""Speed of the plant's reference attitude [m/s]: the paper's lowest commanded speed."""
+
 LAMBDA_VALID = 4.0
 """Savitsky's (1964) upper limit of the mean wetted length-beam ratio."""
 
@@ -302,10 +305,17 @@ def damping(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, floa
     dC_Lb/dtau = dC_L0/dtau (1 - 0.0039 beta C_L0^-0.4) and the transom's 2-D added mass
     a_33 = rho K d^2, d = (b/2) tan(beta) with wet chines, else (1 + z_max) tau L_K.
     """
+    b33, b53, a33 = damping_parts(z_wl, tau, U, h)
+    a33_total = added_mass(z_wl, tau, h)[0]
+    return b33, -U * (a33_total + h.lcg * a33), b53, U * h.lcg * h.lcg * a33
+
+
+@kernel
+def damping_parts(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, float, float]:
+    """(B_33, B_53, a_33 of the transom strip) of :func:`damping`, without the added mass."""
     if tau < TAU_MIN:
         tau = TAU_MIN
     L_K, L_C, x_s, lam = wetted_lengths(z_wl, tau, h)
-    a33_total = added_mass(z_wl, tau, h)[0]
     if L_C > 0.0:
         d = 0.5 * h.b * math.tan(h.beta)
     else:
@@ -318,10 +328,7 @@ def damping(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, floa
         cl0 = 0.012 * math.sqrt(lam) * tau_deg**1.1
         dcl0 = 0.012 * 1.1 * math.sqrt(lam) * tau_deg**0.1 / DEG
         b33 = 0.5 * h.rho * U * h.b * h.b * dcl0 * (1.0 - 0.0039 * (h.beta / DEG) * cl0**-0.4)
-    b35 = -U * (a33_total + h.lcg * a33)
-    b53 = b33 * (0.75 * lam * h.b - h.lcg)
-    b55 = U * h.lcg * h.lcg * a33
-    return b33, b35, b53, b55
+    return b33, b33 * (0.75 * lam * h.b - h.lcg), a33
 
 
 # --- steady state -------------------------------------------------------------------------

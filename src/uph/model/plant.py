@@ -10,10 +10,20 @@ Equations of motion (Fossen form, eq (2) with the completions of E-B7)::
 k_p (``disturbance.pitch_coupling``) and k_c (``disturbance.heading_coupling``) say where the
 pitching moment of eq (13) acts: on pitch (``physical``) or brought into the heading channel
 (``paper``); both are multiplied by the scenario's disturbance switch.
+
+With ``planing.hydrodynamics = "savitsky"`` (``PlantConstants.model == MODEL_SAVITSKY``, the
+``physical`` set) heave, pitch, surge, sway and yaw come from planing hydrodynamics instead of
+the constant completions (:func:`planing_force`): Savitsky lift, friction and moment at the
+instantaneous draft and trim, Faltinsen's damping, gravity, the vectored thrust at its point
+and the sway-yaw forces of :mod:`uph.model.manoeuvring`. The body origin is the CG; the
+state's z and theta are measured from the reference running attitude (z_ref, tau_ref), the
+equilibrium at :data:`uph.model.planing_hull.REF_SPEED`: trim = tau_ref + theta, CG height
+above the calm water = z_ref - z.
 """
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -26,12 +36,23 @@ from uph.model.hydrostatics import (
     restoring_force,
     restoring_vector,
 )
+from uph.errors import ParameterError
 from uph.model.kinematics import eta_dot
+from uph.model.manoeuvring import sway_yaw_force
 from uph.model.planing import (
     mean_velocity_ratio,
     pitching_moment_at,
     surge_resistance,
     trim_moment,
+)
+from uph.model.planing_hull import (
+    REF_SPEED,
+    HullData,
+    added_mass,
+    damping_parts,
+    equilibrium_of,
+    hull_data_from,
+    hull_forces_full,
 )
 from uph.model.rigid_body import coriolis_force, inertia_about_origin, mass_matrix
 from uph.model.rudder import rudder_rate, rudder_yaw_moment
@@ -45,6 +66,10 @@ DELTA = 12
 DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 ETA_NAMES = ("x", "y", "z", "phi", "theta", "psi")
 NU_NAMES = ("u", "v", "w", "p", "q", "r")
+MODEL_PAPER = 0
+"""PlantConstants.model: the paper's constant completions (heave/pitch springs, eq (64))."""
+MODEL_SAVITSKY = 1
+"""PlantConstants.model: planing hydrodynamics (Savitsky 1964, Faltinsen 2005, issue 10)."""
 
 
 class PlantConstants(NamedTuple):
@@ -81,6 +106,16 @@ class PlantConstants(NamedTuple):
     heading_coupling: float
     D_q0: float
     tilt_max: float
+    model: int = MODEL_PAPER
+    hd: HullData | None = None
+    tau_ref: float = 0.0
+    z_ref: float = 0.0
+    A33_ref: float = 0.0
+    A53_ref: float = 0.0
+    thrust_dir: tuple[float, float] = (1.0, 0.0)
+    thrust_arm: tuple[float, float] = (0.0, 0.0)
+    fin: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    u_floor: float = 1.0
 
 
 def total_mass_matrix(p: Params) -> np.ndarray:
@@ -93,18 +128,57 @@ def _tuples(a: np.ndarray) -> tuple:
     return tuple(_tuples(r) for r in a) if a.ndim > 1 else tuple(float(v) for v in a)
 
 
+def _savitsky_constants(p: Params) -> dict:
+    """The MODEL_SAVITSKY part of PlantConstants: reference attitude, added mass, geometry."""
+    h = p.hull
+    if (h.x_g, h.y_g, h.z_g) != (0.0, 0.0, 0.0):
+        raise ParameterError("planing.hydrodynamics = 'savitsky' needs the body origin at the "
+                             "CG: hull.x_g = hull.y_g = hull.z_g = 0")
+    hd = hull_data_from(p)
+    eq = equilibrium_of(hd, REF_SPEED, keys="planing.lcg/planing.vcg/hull.L (reference 10 kn)")
+    tau_r, z_r = eq.trim, eq.cg_height
+    a33, a35, a53, a55 = added_mass(z_r, tau_r, hd)
+    M = mass_matrix(h)
+    am = p.added_mass
+    M[0, 0] += am.A_11
+    M[1, 1] += am.A_22
+    M[3, 3] += am.A_44
+    M[5, 5] += am.A_66
+    # heave up -> w down: A_ww = A_33, A_wq = -A_35, A_qw = -A_53, A_qq = A_55 (Sec. 9.4.1)
+    M[2, 2] += a33
+    M[2, 4] -= a35
+    M[4, 2] -= a53
+    M[4, 4] += a55
+    a0 = hd.epsilon + tau_r
+    dl, dn = p.thrust.l_T - hd.lcg, p.thrust.v_T - hd.vcg
+    # keel e_k = (cos tau_r, 0, -sin tau_r), its upward normal e_n = (-sin tau_r, 0, -cos tau_r)
+    arm = (dl * math.cos(tau_r) - dn * math.sin(tau_r), -dl * math.sin(tau_r)
+           - dn * math.cos(tau_r))
+    D = damping_vector(p.damping)
+    D[[0, 1, 2, 4, 5]] = 0.0  # replaced by the hydrodynamics; roll keeps its completion
+    G = restoring_vector(p.restoring)
+    G[[2, 4]] = 0.0
+    return {
+        "M_inv": _tuples(np.linalg.inv(M)), "D": _tuples(D), "G": _tuples(G),
+        "model": MODEL_SAVITSKY, "hd": hd, "tau_ref": tau_r, "z_ref": z_r, "A33_ref": a33,
+        "A53_ref": a53, "thrust_dir": (math.cos(a0), math.sin(a0)), "thrust_arm": arm,
+        "fin": (dl, p.fin.A_f, p.fin.C_La, p.fin.steers), "u_floor": p.resistance.u_blend,
+    }
+
+
 def plant_constants(p: Params) -> PlantConstants:
     """Flatten a parameter set into the compiled plant's constants (M^-1 precomputed)."""
     h, pl = p.hull, p.planing
     trim = trim_moment(h.m * pl.g, pl.tau, pl.epsilon, pl.c, pl.f)
     vm = mean_velocity_ratio(pl.lambda_w, pl.tau, pl.beta)
+    extra = _savitsky_constants(p) if pl.hydrodynamics == "savitsky" else {
+        "M_inv": _tuples(np.linalg.inv(total_mass_matrix(p))),
+        "D": _tuples(damping_vector(p.damping)), "G": _tuples(restoring_vector(p.restoring)),
+        "hd": hull_data_from(p)}
     return PlantConstants(
         m=h.m,
         r_g=(h.x_g, h.y_g, h.z_g),
         I_O=_tuples(inertia_about_origin(h)),
-        M_inv=_tuples(np.linalg.inv(total_mass_matrix(p))),
-        D=_tuples(damping_vector(p.damping)),
-        G=_tuples(restoring_vector(p.restoring)),
         trim=trim,
         vm_ratio=vm,
         rho=pl.rho,
@@ -125,6 +199,7 @@ def plant_constants(p: Params) -> PlantConstants:
         heading_coupling=p.disturbance.heading_coupling,
         D_q0=pitching_moment_at(0.0, trim, vm, pl.rho, pl.A_w, pl.C_f, pl.a, pl.f),
         tilt_max=p.limits.tilt_max,
+        **extra,
     )
 
 
@@ -162,6 +237,64 @@ def generalized_force(x: np.ndarray, thrust: float, disturbance: float, pc: Plan
     )
 
 
+@kernel
+def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantConstants,
+                  out: np.ndarray) -> None:
+    """Write tau of MODEL_SAVITSKY into out[:6]: planing hydrodynamics, gravity, thrust.
+
+    - Savitsky lift, friction and moment (:func:`uph.model.planing_hull.hull_forces_full`) at
+      the instantaneous CG height z_ref - z, trim tau_ref + theta and speed u, with gravity,
+      rotated from the heading frame into the body (pitch theta, roll phi);
+    - Faltinsen's damping at the same state (speed floored at ``u_floor``) on the earth-frame
+      heave rate -z_dot and the pitch rate; B_35 and B_55 less the -U A_33 and -U A_53 that
+      the body-frame added mass already produces (B'_35 = -U lcg a_33,
+      B'_55 = U lcg^2 a_33 + U A_53), so the linearisation is Faltinsen's;
+    - the thrust along epsilon + tau_ref above the body x-axis, turned by delta in yaw, at the
+      thrust point (its r x F gives pitch, yaw and roll moments: the trim-dependent thrust
+      vector);
+    - hull cross-flow and fin side forces of :func:`uph.model.manoeuvring.sway_yaw_force`;
+    - k_p D_q and k_c (D_q - D_q(0)) if a set asks for the injected disturbance.
+    """
+    hd = pc.hd
+    u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
+    phi, theta = x[3], x[4]
+    tau = pc.tau_ref + theta
+    z_wl = pc.z_ref - x[2]
+    drag, vert, mom, normal, l_p = hull_forces_full(z_wl, tau, u, hd)
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    # damping on earth-frame heave (up) and pitch rates
+    ue = u if u > pc.u_floor else pc.u_floor
+    b33, b53, a33 = damping_parts(z_wl, tau, ue, hd)
+    up_rate = st * u - ct * sf * v - ct * cf * w
+    pitch_rate = cf * q - sf * r
+    f_up = vert - hd.weight - b33 * up_rate + ue * hd.lcg * a33 * pitch_rate
+    mom += -b53 * up_rate - (ue * hd.lcg * hd.lcg * a33 + ue * pc.A53_ref) * pitch_rate
+    # heading frame (x forward horizontal, z down) -> body
+    fx = -drag
+    fz = -f_up
+    bx = ct * fx - st * fz
+    bz1 = st * fx + ct * fz
+    # thrust in the body frame at its point
+    delta = x[DELTA]
+    cd, sd = math.cos(delta), math.sin(delta)
+    tx = thrust * pc.thrust_dir[0] * cd
+    ty = -thrust * pc.thrust_dir[0] * sd
+    tz = -thrust * pc.thrust_dir[1]
+    ax, az = pc.thrust_arm
+    # side forces of hull and fin (the fin at the thrust point)
+    x_f, A_f, C_La, steers = pc.fin
+    y_s, n_s = sway_yaw_force(u, v, r, delta, normal, tau, l_p - hd.lcg, x_f, hd.beta,
+                              hd.rho, A_f, C_La, steers, pc.u_floor)
+    d_q = disturbance * pitching_moment_signal(u, pc)
+    out[0] = bx + tx
+    out[1] = sf * bz1 + ty + y_s
+    out[2] = cf * bz1 + tz
+    out[3] = -az * ty  # r x F, x-component: r_y F_z - r_z F_y with r_y = 0
+    out[4] = mom + az * tx - ax * tz + pc.pitch_coupling * d_q
+    out[5] = ax * ty + n_s + pc.heading_coupling * (d_q - disturbance * pc.D_q0)
+
+
 @kernel(inline="always")  # into rk4_step: its four stage views then need no reference counts
 def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance: float,
                     pc: PlantConstants, work: np.ndarray, out: np.ndarray) -> None:
@@ -173,7 +306,10 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
     nu = x[NU]
     tau = work[0:6]
     force = work[6:12]
-    generalized_force(x, thrust, disturbance, pc, tau)
+    if pc.model == MODEL_SAVITSKY:
+        planing_force(x, thrust, disturbance, pc, tau)
+    else:
+        generalized_force(x, thrust, disturbance, pc, tau)
     coriolis_force(pc.m, pc.r_g, pc.I_O, nu, force)
     for i in range(6):
         tau[i] -= force[i]
