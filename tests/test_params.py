@@ -85,7 +85,7 @@ def test_paper_and_physical_differ_only_where_documented(paper_params, physical_
     diff = {
         f"{s}.{k}" for s in a for k in a[s] if a[s][k] != b[s][k]
     }
-    assert diff == {"planing.C_f", "disturbance.pitch_coupling", "disturbance.heading_coupling",
+    assert diff == {"planing.C_f", "disturbance.heading_coupling",
                     "hull.I_x", "hull.I_y", "hull.I_z", "planing.lcg",
                     "planing.hydrodynamics"}  # issue 10
     assert physical_params.planing.C_f == 0.004

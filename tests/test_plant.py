@@ -26,6 +26,9 @@ FAST = settings(max_examples=60, deadline=None)
 KNOT = 1852.0 / 3600.0
 PAPER = uph.params.load("paper")
 PHYSICAL = uph.params.load("physical")
+# The physical set's masses on the paper's constant completions (the structure these tests
+# write out); the Savitsky model of `physical` itself is tested at the end of the file.
+CONSTANT = PHYSICAL.replace({"planing.hydrodynamics": "paper", "disturbance.pitch_coupling": 1.0})
 
 
 def offset_variant(p: uph.params.Params) -> uph.params.Params:
@@ -33,7 +36,7 @@ def offset_variant(p: uph.params.Params) -> uph.params.Params:
     return dataclasses.replace(p, hull=dataclasses.replace(p.hull, x_g=0.694, z_g=0.23))
 
 
-SETS = {"paper": PAPER, "physical": PHYSICAL, "offset": offset_variant(PHYSICAL)}
+SETS = {"paper": PAPER, "physical-constant": CONSTANT, "offset": offset_variant(CONSTANT)}
 
 
 def state(eta=(0.0,) * 6, nu=(0.0,) * 6, delta=0.0) -> np.ndarray:
@@ -157,7 +160,7 @@ def test_pitch_restoring_and_damping(paper_params):
 
 @pytest.mark.parametrize("kn", [0, 10, 15, 20, 25])
 def test_physical_disturbance_acts_on_pitch(kn):
-    p = PHYSICAL
+    p = CONSTANT
     u = kn * KNOT
     x = state(nu=(u, 0, 0, 0, 0, 0))
     xdot = derivative(0.0, x, (0.0, 0.0), True, p)
@@ -232,3 +235,142 @@ def test_rigid_body_terms_do_no_work(name, eta, nu, delta):
     power_in = n @ (expected_tau(p, x, thrust, True) - damping(p) * n - restoring(p, x[:6]))
     kinetic_rate = n @ total_mass_matrix(p) @ xdot[6:12]
     assert kinetic_rate == pytest.approx(power_in, rel=1e-9, abs=1e-8)
+
+
+# ------------------------------------------- physical: Savitsky-Faltinsen planing hull
+
+from uph.model.plant import MODEL_SAVITSKY, planing_regime, plant_constants  # noqa: E402
+from uph.sim.integrators import integrate_plant, rk4_step  # noqa: E402
+from uph.units import DEG  # noqa: E402
+
+AFT = PHYSICAL.replace({"planing.lcg": 0.40})  # the porpoising scenario's configuration
+
+
+def _equilibrium_state(p, kn: float, pc=None):  # type: ignore[no-untyped-def]
+    pc = pc or plant_constants(p)
+    eq = uph.model.equilibrium(p, kn * KNOT)
+    theta = eq.trim - pc.tau_ref
+    U = kn * KNOT  # horizontal: body velocity (U cos theta, 0, U sin theta)
+    x = state(eta=(0, 0, pc.z_ref - eq.cg_height, 0, theta, 0),
+              nu=(U * math.cos(theta), 0, U * math.sin(theta), 0, 0, 0))
+    return x, eq, pc
+
+
+def _trim(pc, X: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
+    return (pc.tau_ref + X[:, 4]) / DEG
+
+
+@pytest.mark.parametrize("kn", [8.0, 10.0, 15.0, 20.0])
+def test_savitsky_plant_rests_at_the_equilibrium(kn):
+    """At equilibrium(p, u) with its thrust, every acceleration of the 6-DOF plant vanishes:
+    the frames, gravity, thrust direction and point agree with the 2-D steady state."""
+    x, eq, pc = _equilibrium_state(PHYSICAL, kn)
+    assert pc.model == MODEL_SAVITSKY
+    xdot = derivative(0.0, x, (eq.thrust, 0.0), False, PHYSICAL)
+    np.testing.assert_allclose(xdot[6:12], 0.0, atol=1e-6)
+    assert xdot[2] == pytest.approx(0.0, abs=1e-12)  # no vertical velocity
+
+
+def test_savitsky_plant_linearises_to_the_porpoising_mode():
+    """The numerical Jacobian of the 6-DOF plant at equilibrium has the heave-pitch mode of
+    porpoising_margin (same growth rate and frequency): the body-frame added mass, damping
+    and Coriolis reproduce Faltinsen's earth-frame (M, B, C)."""
+    p, kn = AFT, 10.0
+    x0, eq, pc = _equilibrium_state(p, kn)
+    growth, freq = uph.model.porpoising_margin(p, kn * KNOT)
+    J = np.zeros((13, 13))
+    for j in range(13):
+        h = 1e-6 * max(1.0, abs(x0[j]))
+        xp, xm = x0.copy(), x0.copy()
+        xp[j] += h
+        xm[j] -= h
+        J[:, j] = (derivative(0.0, xp, (eq.thrust, 0.0), False, p)
+                   - derivative(0.0, xm, (eq.thrust, 0.0), False, p)) / (2 * h)
+    ev = np.linalg.eigvals(J)
+    k = np.argmin(np.abs(ev.imag - 2 * math.pi * freq))
+    assert ev[k].imag / (2 * math.pi) == pytest.approx(freq, rel=0.05)
+    assert ev[k].real == pytest.approx(growth, abs=0.1)
+
+
+def _run(p, kn: float, seconds: float, kick_deg: float = 0.3,  # type: ignore[no-untyped-def]
+         hold_speed: bool = False):
+    x0, eq, pc = _equilibrium_state(p, kn)
+    x0[4] += kick_deg * DEG  # pitched, still moving horizontally
+    x0[6], x0[8] = kn * KNOT * math.cos(x0[4]), kn * KNOT * math.sin(x0[4])
+    dt, every = 1e-3, 5
+    if not hold_speed:
+        X = integrate_plant(x0, pc, dt, int(seconds / dt), thrust=eq.thrust, every=every)
+        return np.arange(len(X)) * dt * every, X, eq, pc
+    # a proportional speed hold (200 N per m/s), as the closed loop's surge law would do:
+    # with the thrust fixed, porpoising's extra drag takes the boat off the plane
+    n = int(seconds / dt)
+    X = np.zeros((n // every + 1, 13))
+    x, scratch = x0.copy(), np.zeros((6, 18))
+    for k in range(n + 1):
+        if k % every == 0:
+            X[k // every] = x
+        if k == n:
+            break
+        thrust = eq.thrust + 200.0 * (kn * KNOT - math.hypot(x[6], x[8]))
+        rk4_step(x, dt, thrust, 0.0, 0.0, pc, scratch)
+    return np.arange(len(X)) * dt * every, X, eq, pc
+
+
+def _dominant_frequency(t: np.ndarray, y: np.ndarray) -> float:
+    y = y - y.mean()
+    up = np.where((y[:-1] < 0) & (y[1:] >= 0))[0]
+    return (len(up) - 1) / (t[up[-1]] - t[up[0]])
+
+
+def test_unstable_configuration_reaches_a_bounded_limit_cycle():
+    """LCG 0.40 m at 10 kn (linear growth +0.48 /s): a 0.3 deg kick grows into a porpoising
+    limit cycle bounded by the wetted-length nonlinearity, at the linear mode's frequency."""
+    t, X, eq, pc = _run(AFT, 10.0, 40.0, hold_speed=True)
+    growth, freq = uph.model.porpoising_margin(AFT, 10 * KNOT)
+    assert growth > 0
+    trim = _trim(pc, X)
+    early = np.ptp(trim[t < 1.0])
+    windows = [np.ptp(trim[(t >= a) & (t < a + 5)]) for a in (15, 20, 25, 30, 35)]
+    assert min(windows) > 3 * early  # grew
+    assert 1.0 < min(windows) <= max(windows) < 8.0  # bounded, in a band [deg]
+    assert max(windows) < 1.2 * min(windows)  # stays bounded: a limit cycle
+    growing = (t > 1.0) & (t < 4.0)
+    assert _dominant_frequency(t[growing], trim[growing]) == pytest.approx(freq, rel=0.05)
+    # the saturated cycle is slower (the wetted length runs short, the chines dry): the
+    # limit cycle sits 20-30 % below the linear frequency (1.65 vs 2.30 Hz here)
+    f = _dominant_frequency(t[t > 15], trim[t > 15])
+    assert 0.65 * freq < f < 1.05 * freq
+    assert planing_regime(pc, X)["planing_regime"] == "ok"
+
+
+def test_stable_configuration_decays():
+    """LCG 0.60 m at 10 kn is stable: the same kick dies out."""
+    p = PHYSICAL.replace({"planing.lcg": 0.60})
+    assert uph.model.porpoising_margin(p, 10 * KNOT)[0] < 0
+    t, X, _, pc = _run(p, 10.0, 20.0, kick_deg=1.0)
+    trim = _trim(pc, X)
+    assert np.ptp(trim[t > 15]) < 0.1 * np.ptp(trim[t < 2])
+
+
+@pytest.mark.parametrize("kn", [12.0, 20.0])
+def test_time_domain_mean_trim_is_the_equilibrium(kn):
+    """Released 0.3 deg off, at the equilibrium thrust, the boat settles at equilibrium(p, u).
+    (A 1 deg kick at 20 kn, where the trim is 1 deg, throws the light hull out of the water.)"""
+    t, X, eq, pc = _run(PHYSICAL, kn, 20.0, kick_deg=0.3)
+    late = t > 10
+    assert _trim(pc, X)[late].mean() == pytest.approx(eq.trim / DEG, abs=0.1)
+    assert np.hypot(X[late, 6], X[late, 8]).mean() == pytest.approx(kn * KNOT, rel=0.01)
+    assert (pc.z_ref - X[late, 2]).mean() == pytest.approx(eq.cg_height, abs=2e-3)
+
+
+def test_leaving_the_planing_regime_is_flagged():
+    """Thrown 0.3 m into the air the hull runs dry for a while: the run says so."""
+    x0, eq, pc = _equilibrium_state(PHYSICAL, 10.0)
+    x0[2] -= 0.3
+    X = integrate_plant(x0, pc, 1e-3, 3000, thrust=eq.thrust, every=10)
+    report = planing_regime(pc, X)
+    assert report["planing_regime"] == "left"
+    assert report["airborne"] > 0
+    t, Xs, _, pcs = _run(PHYSICAL, 10.0, 5.0)
+    assert planing_regime(pcs, Xs)["planing_regime"] == "ok"
+    assert planing_regime(plant_constants(PAPER), Xs) == {"planing_regime": "n/a"}

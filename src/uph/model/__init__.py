@@ -2,6 +2,7 @@
 
 from uph.model.hydrostatics import added_mass_matrix
 from uph.model.kinematics import euler_rate_matrix, kinematics, rotation_matrix
+from uph.model.manoeuvring import SwayYaw, sway_yaw_derivatives
 from uph.model.planing import (
     friction_drag,
     mean_velocity_ratio,
@@ -19,12 +20,15 @@ from uph.model.planing_hull import (
     heave_pitch_matrices,
     porpoising_margin,
 )
-from uph.model.plant import derivative, plant_constants, total_mass_matrix
+from uph.model.plant import derivative, planing_regime, plant_constants, total_mass_matrix
 from uph.model.rigid_body import coriolis_matrix, inertia_about_origin, mass_matrix
 from uph.model.rudder import rudder_rate, rudder_yaw_moment
 
 __all__ = [
     "Equilibrium",
+    "SwayYaw",
+    "sway_yaw_derivatives",
+    "planing_regime",
     "equilibrium",
     "heave_pitch_matrices",
     "porpoising_margin",

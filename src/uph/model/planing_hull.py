@@ -78,6 +78,14 @@ class HullData(NamedTuple):
     g: float
     z_max: float
     K: float
+    tan_b: float = 0.0
+    cos_b: float = 1.0
+    beta_deg: float = 0.0
+    xs_tau: float = 0.0
+    buoy: float = 0.0
+    a33_wet: float = 0.0
+    """Derived (filled by :func:`hull_data`): tan(beta), cos(beta), beta [deg],
+    x_s tau = b tan(beta) / (2 (1 + z_max)), 0.0055 rho g b^3 / 2 and rho K (b tan(beta)/2)^2."""
 
 
 def zmax_ratio(beta: float) -> float:
@@ -107,9 +115,12 @@ def hull_data(weight: float, b: float, beta: float, lcg: float, vcg: float, *, m
 
     ``v_T`` defaults to ``vcg`` (thrust through the CG height).
     """
+    z_max, K, tan_b = zmax_ratio(beta), wedge_constant(beta), math.tan(beta)
     return HullData(m=m, weight=weight, I_y=I_y, b=b, beta=beta, lcg=lcg, vcg=vcg,
                     epsilon=epsilon, l_T=l_T, v_T=vcg if v_T is None else v_T, L=L, rho=rho,
-                    nu=nu, g=g, z_max=zmax_ratio(beta), K=wedge_constant(beta))
+                    nu=nu, g=g, z_max=z_max, K=K, tan_b=tan_b, cos_b=math.cos(beta),
+                    beta_deg=beta / DEG, xs_tau=0.5 * b * tan_b / (1.0 + z_max),
+                    buoy=0.0055 * 0.5 * rho * g * b**3, a33_wet=rho * K * (0.5 * b * tan_b) ** 2)
 
 
 def hull_data_from(p: Params) -> HullData:
@@ -142,10 +153,11 @@ def wetted_lengths(z_wl: float, tau: float, h: HullData) -> tuple[float, float, 
     (L_K, L_C, x_s, lambda) : floats
         L_K and L_C clipped at 0 (chines dry: L_C = 0); x_s is not clipped.
     """
-    L_K = h.lcg + h.vcg / math.tan(tau) - z_wl / math.sin(tau)
+    sin_t = math.sin(tau)
+    L_K = h.lcg + (h.vcg * math.cos(tau) - z_wl) / sin_t
     if L_K < 0.0:
         L_K = 0.0
-    x_s = 0.5 * h.b * math.tan(h.beta) / ((1.0 + h.z_max) * tau)
+    x_s = h.xs_tau / tau
     L_C = L_K - x_s
     if L_C < 0.0:
         L_C = 0.0
@@ -153,60 +165,94 @@ def wetted_lengths(z_wl: float, tau: float, h: HullData) -> tuple[float, float, 
 
 
 @kernel
-def hull_forces_full(z_wl: float, tau: float, U: float,
-                     h: HullData) -> tuple[float, float, float, float, float]:
-    """:func:`hull_forces` plus the lift's normal force [N] and its centre of pressure l_p
-    [m forward of the transom]."""
+def planing_hydro(z_wl: float, tau: float, U: float, U_d: float,
+                  h: HullData) -> tuple[float, float, float, float, float, float, float, float,
+                                        float, float, float]:
+    """The one implementation of the hull's hydrodynamics at one state (hot loop).
+
+    Returns (drag, vertical, moment) of :func:`hull_forces` at speed U, the lift's normal
+    force [N], its centre of pressure l_p [m forward of the transom], (B_33, B_53, a_33)
+    of :func:`damping_parts` at speed ``U_d`` and (A_33, A_35, A_55) of :func:`added_mass`.
+    Transcendental functions are shared: tau^1.1 serves lift, mean bottom velocity and
+    lift slope (tau^0.1 = tau^1.1 / tau), and C_L0(inf)^-0.4 = C_L0(inf)^0.6 / C_L0(inf).
+    A wetted keel longer than the hull (bow immersed) is evaluated on the prismatic hull
+    extended forward (its growing lift stands in for the forebody's buoyancy; holding L_K
+    at the hull length removes the restoring force and the hull sinks); runs that get
+    there are reported by
+    :func:`uph.model.plant.planing_regime`.
+    """
     if tau < TAU_MIN:
         tau = TAU_MIN
-    L_K, L_C, x_s, lam = wetted_lengths(z_wl, tau, h)
+    sin_t = math.sin(tau)
+    cos_t = math.cos(tau)
+    L_K = h.lcg + (h.vcg * cos_t - z_wl) / sin_t
     if L_K <= 0.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    x_s = h.xs_tau / tau
+    L_C = L_K - x_s
+    if L_C < 0.0:
+        L_C = 0.0
+    lam = (L_K + L_C) / (2.0 * h.b)
     if U < 0.0:
         U = 0.0
-    cv2 = U * U / (h.g * h.b)
+    b2 = h.b * h.b
     tau_deg = tau / DEG
-    beta_deg = h.beta / DEG
-    t11 = tau_deg**1.1
+    t11 = math.exp(1.1 * math.log(tau_deg))
     sq = math.sqrt(lam)
+    c0 = 0.012 * sq * t11  # C_L0 at infinite Froude number
+    c0_06 = math.exp(0.6 * math.log(c0))
     # C_L0 q b^2 with the 1/C_v^2 term written as buoyancy (finite at rest)
     q = 0.5 * h.rho * U * U
-    lift0 = t11 * (0.012 * sq * q * h.b * h.b + 0.0055 * lam * lam * sq * 0.5 * h.rho * h.g
-                   * h.b**3)
+    lift0 = c0 * q * b2 + t11 * lam * lam * sq * h.buoy
     if q > 0.0:
-        cl0 = lift0 / (q * h.b * h.b)
-        lift = (cl0 - 0.0065 * beta_deg * cl0**0.6) * q * h.b * h.b
+        cl0 = lift0 / (q * b2)
+        lift = (cl0 - 0.0065 * h.beta_deg * math.exp(0.6 * math.log(cl0))) * q * b2
     else:  # at rest C_L0 -> inf and the deadrise term vanishes relative to it
         lift = lift0
     if lift < 0.0:
         lift = 0.0
-    cos_t = math.cos(tau)
-    sin_t = math.sin(tau)
+    cv2 = U * U / (h.g * h.b)
     l_p = lam * h.b * (0.75 - 1.0 / (5.21 * cv2 / (lam * lam) + 2.39))
     normal = lift / cos_t
     drag = lift * sin_t / cos_t
     vert = lift
     moment = -normal * (h.lcg - l_p)
     if U > 0.0:  # friction on the wetted bottom
-        cos_b = math.cos(h.beta)
         x_dry = x_s if x_s < L_K else L_K
-        s1 = x_dry * x_dry * h.b / (2.0 * x_s * cos_b)
-        s2 = h.b * L_C / cos_b
+        s1 = x_dry * x_dry * h.b / (2.0 * x_s * h.cos_b)
+        s2 = h.b * L_C / h.cos_b
         # Savitsky's mean bottom velocity: uph.model.planing.mean_velocity_ratio written out
         # to reuse tau^1.1 (a test checks the two agree)
-        c0 = 0.012 * sq * t11
-        v_m = U * math.sqrt(1.0 - (c0 - 0.0065 * beta_deg * c0**0.6) / (lam * cos_t))
+        v_m = U * math.sqrt(1.0 - (c0 - 0.0065 * h.beta_deg * c0_06) / (lam * cos_t))
         rn = v_m * lam * h.b / h.nu
         if rn < 1.0e4:
             rn = 1.0e4
         c_f = 0.075 / (math.log10(rn) - 2.0) ** 2
         r_f = 0.5 * h.rho * c_f * (s1 + s2) * v_m * v_m
-        tan_b = math.tan(h.beta)
-        l_f = (h.b / 4.0 * tan_b * s2 + h.b / 6.0 * tan_b * s1) / (s1 + s2)
+        l_f = (h.b / 4.0 * h.tan_b * s2 + h.b / 6.0 * h.tan_b * s1) / (s1 + s2)
         drag += r_f * cos_t
         vert -= r_f * sin_t
         moment += r_f * (l_f - h.vcg)
-    return drag, vert, moment, normal, l_p
+    # damping parts (Faltinsen 2005 Sec. 9.4.1), see damping()
+    if L_C > 0.0:
+        a33 = h.a33_wet
+    else:
+        d = (1.0 + h.z_max) * tau * L_K
+        a33 = h.rho * d * d * h.K
+    dcl0 = 1.1 * c0 / tau_deg / DEG
+    b33 = 0.5 * h.rho * U_d * b2 * dcl0 * (1.0 - 0.0039 * h.beta_deg * c0_06 / c0)
+    m33, m35, m55 = added_mass_of_lengths(L_K, L_C, x_s, tau, h)
+    return (drag, vert, moment, normal, l_p, b33, b33 * (0.75 * lam * h.b - h.lcg), a33,
+            m33, m35, m55)
+
+
+@kernel
+def hull_forces_full(z_wl: float, tau: float, U: float,
+                     h: HullData) -> tuple[float, float, float, float, float]:
+    """:func:`hull_forces` plus the lift's normal force [N] and its centre of pressure l_p
+    [m forward of the transom]."""
+    r = planing_hydro(z_wl, tau, U, U, h)
+    return r[0], r[1], r[2], r[3], r[4]
 
 
 @kernel
@@ -268,7 +314,17 @@ def added_mass(z_wl: float, tau: float, h: HullData) -> tuple[float, float, floa
     """
     if tau < TAU_MIN:
         tau = TAU_MIN
-    L_K, L_C, x_s, lam = wetted_lengths(z_wl, tau, h)
+    L_K, L_C, x_s, _ = wetted_lengths(z_wl, tau, h)
+    a33, a35, a55 = added_mass_of_lengths(L_K, L_C, x_s, tau, h)
+    return a33, a35, a35, a55
+
+
+@kernel
+def added_mass_of_lengths(L_K: float, L_C: float, x_s: float, tau: float,
+                          h: HullData) -> tuple[float, float, float]:
+    """(A_33, A_35 = A_53, A_55) of :func:`added_mass` from the wetted lengths."""
+    if L_K <= 0.0:
+        return 0.0, 0.0, 0.0
     x_g = L_K - h.lcg
     x_dry = x_s if x_s < L_K else L_K
     kappa = (1.0 + h.z_max) * tau
@@ -279,15 +335,13 @@ def added_mass(z_wl: float, tau: float, h: HullData) -> tuple[float, float, floa
     a2_35 = 0.0
     a2_55 = 0.0
     if L_C > 0.0:
-        half = 0.5 * h.b * math.tan(h.beta)
-        a = h.rho * h.K * half * half
+        a = h.a33_wet
         d2 = L_K * L_K - x_s * x_s
         d3 = L_K**3 - x_s**3
         a2_33 = a * L_C
         a2_35 = a * (x_g * L_C - 0.5 * d2)
         a2_55 = a * (d3 / 3.0 - x_g * d2 + x_g * x_g * L_C)
-    a35 = a1_35 + a2_35
-    return a1 + a2_33, a35, a35, a1_55 + a2_55
+    return a1 + a2_33, a1_35 + a2_35, a1_55 + a2_55
 
 
 @kernel
@@ -313,22 +367,8 @@ def damping(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, floa
 @kernel
 def damping_parts(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, float, float]:
     """(B_33, B_53, a_33 of the transom strip) of :func:`damping`, without the added mass."""
-    if tau < TAU_MIN:
-        tau = TAU_MIN
-    L_K, L_C, x_s, lam = wetted_lengths(z_wl, tau, h)
-    if L_C > 0.0:
-        d = 0.5 * h.b * math.tan(h.beta)
-    else:
-        d = (1.0 + h.z_max) * tau * L_K
-    a33 = h.rho * d * d * h.K
-    tau_deg = tau / DEG
-    if lam <= 0.0:
-        b33 = 0.0
-    else:
-        cl0 = 0.012 * math.sqrt(lam) * tau_deg**1.1
-        dcl0 = 0.012 * 1.1 * math.sqrt(lam) * tau_deg**0.1 / DEG
-        b33 = 0.5 * h.rho * U * h.b * h.b * dcl0 * (1.0 - 0.0039 * (h.beta / DEG) * cl0**-0.4)
-    return b33, b33 * (0.75 * lam * h.b - h.lcg), a33
+    r = planing_hydro(z_wl, tau, U, U, h)
+    return r[5], r[6], r[7]
 
 
 # --- steady state -------------------------------------------------------------------------
@@ -440,7 +480,8 @@ def equilibrium_of(h: HullData, u: float, *, keys: str = "the hull") -> Equilibr
     if not u > 0.0:
         raise ParameterError(f"{keys}: speed must be > 0 m/s, got {u:g}")
     L_max = 50.0 * h.b if math.isinf(h.L) else 3.0 * h.L
-    tau, z_wl, thrust = solve_equilibrium(u, h, L_max)
+    # solved on the unbounded prismatic hull, then checked against hull.L
+    tau, z_wl, thrust = solve_equilibrium(u, h._replace(L=math.inf), L_max)
     if not math.isfinite(tau):
         raise ParameterError(f"{keys}: no planing equilibrium at {u:.4g} m/s ({kn:.3g} kn) "
                              "for trims 0.1-30 deg")
@@ -448,7 +489,7 @@ def equilibrium_of(h: HullData, u: float, *, keys: str = "the hull") -> Equilibr
     if L_K > h.L:
         raise ParameterError(f"{keys}: wetted keel {L_K:.3g} m at {u:.4g} m/s ({kn:.3g} kn) is "
                              f"longer than hull.L = {h.L:g} m")
-    drag = hull_forces(z_wl, tau, u, h)[0]
+    drag = hull_forces(z_wl, tau, u, h)[0]  # L_K <= hull.L here: no clipping
     cv = u / math.sqrt(h.g * h.b)
     ok = TAU_VALID[0] <= tau <= TAU_VALID[1] and lam <= LAMBDA_VALID and 0.6 <= cv <= 13.0
     return Equilibrium(speed=u, trim=float(tau), cg_height=float(z_wl), wetted_keel=float(L_K),

@@ -28,6 +28,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from uph.errors import ParameterError
 from uph.jit import kernel
 from uph.model.hydrostatics import (
     added_mass_matrix,
@@ -36,7 +37,6 @@ from uph.model.hydrostatics import (
     restoring_force,
     restoring_vector,
 )
-from uph.errors import ParameterError
 from uph.model.kinematics import eta_dot
 from uph.model.manoeuvring import sway_yaw_force
 from uph.model.planing import (
@@ -47,16 +47,18 @@ from uph.model.planing import (
 )
 from uph.model.planing_hull import (
     REF_SPEED,
+    TAU_MIN,
+    TAU_VALID,
     HullData,
     added_mass,
-    damping_parts,
     equilibrium_of,
     hull_data_from,
-    hull_forces_full,
+    planing_hydro,
 )
 from uph.model.rigid_body import coriolis_force, inertia_about_origin, mass_matrix
 from uph.model.rudder import rudder_rate, rudder_yaw_moment
 from uph.params.sets import Params
+from uph.units import DEG
 
 N_STATE = 13
 """Length of the plant state vector."""
@@ -106,16 +108,16 @@ class PlantConstants(NamedTuple):
     heading_coupling: float
     D_q0: float
     tilt_max: float
-    model: int = MODEL_PAPER
-    hd: HullData | None = None
-    tau_ref: float = 0.0
-    z_ref: float = 0.0
-    A33_ref: float = 0.0
-    A53_ref: float = 0.0
-    thrust_dir: tuple[float, float] = (1.0, 0.0)
-    thrust_arm: tuple[float, float] = (0.0, 0.0)
-    fin: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
-    u_floor: float = 1.0
+    model: int
+    hd: HullData
+    tau_ref: float
+    z_ref: float
+    A33_ref: float
+    A53_ref: float
+    thrust_dir: tuple[float, float]
+    thrust_arm: tuple[float, float]
+    fin: tuple[float, float, float, float]
+    u_floor: float
 
 
 def total_mass_matrix(p: Params) -> np.ndarray:
@@ -144,11 +146,14 @@ def _savitsky_constants(p: Params) -> dict:
     M[1, 1] += am.A_22
     M[3, 3] += am.A_44
     M[5, 5] += am.A_66
-    # heave up -> w down: A_ww = A_33, A_wq = -A_35, A_qw = -A_53, A_qq = A_55 (Sec. 9.4.1)
-    M[2, 2] += a33
-    M[2, 4] -= a35
-    M[4, 2] -= a53
-    M[4, 4] += a55
+    # the heave-pitch block (w, q) is solved at each call with the instantaneous added mass
+    # (planing_force); it must not couple to the other DOFs through the rigid body
+    if h.I_xy != 0.0 or h.I_yz != 0.0:
+        raise ParameterError("planing.hydrodynamics = 'savitsky' needs hull.I_xy = hull.I_yz "
+                             "= 0 (heave-pitch solved as its own block)")
+    M[[2, 4], :] = 0.0
+    M[:, [2, 4]] = 0.0
+    M[2, 2] = M[4, 4] = 1.0  # placeholders: rows 2 and 4 of M^-1 are not used
     a0 = hd.epsilon + tau_r
     dl, dn = p.thrust.l_T - hd.lcg, p.thrust.v_T - hd.vcg
     # keel e_k = (cos tau_r, 0, -sin tau_r), its upward normal e_n = (-sin tau_r, 0, -cos tau_r)
@@ -174,7 +179,9 @@ def plant_constants(p: Params) -> PlantConstants:
     extra = _savitsky_constants(p) if pl.hydrodynamics == "savitsky" else {
         "M_inv": _tuples(np.linalg.inv(total_mass_matrix(p))),
         "D": _tuples(damping_vector(p.damping)), "G": _tuples(restoring_vector(p.restoring)),
-        "hd": hull_data_from(p)}
+        "model": MODEL_PAPER, "hd": hull_data_from(p), "tau_ref": 0.0, "z_ref": 0.0,
+        "A33_ref": 0.0, "A53_ref": 0.0, "thrust_dir": (1.0, 0.0), "thrust_arm": (0.0, 0.0),
+        "fin": (0.0, 0.0, 0.0, 0.0), "u_floor": p.resistance.u_blend}
     return PlantConstants(
         m=h.m,
         r_g=(h.x_g, h.y_g, h.z_g),
@@ -243,7 +250,8 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
     """Write tau of MODEL_SAVITSKY into out[:6]: planing hydrodynamics, gravity, thrust.
 
     - Savitsky lift, friction and moment (:func:`uph.model.planing_hull.hull_forces_full`) at
-      the instantaneous CG height z_ref - z, trim tau_ref + theta and speed u, with gravity,
+      the instantaneous CG height z_ref - z, trim tau_ref + theta and the forward speed over
+      the water U = u cos(theta) + w sin(theta), with gravity,
       rotated from the heading frame into the body (pitch theta, roll phi);
     - Faltinsen's damping at the same state (speed floored at ``u_floor``) on the earth-frame
       heave rate -z_dot and the pitch rate; B_35 and B_55 less the -U A_33 and -U A_53 that
@@ -258,18 +266,19 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
     hd = pc.hd
     u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
     phi, theta = x[3], x[4]
-    tau = pc.tau_ref + theta
-    z_wl = pc.z_ref - x[2]
-    drag, vert, mom, normal, l_p = hull_forces_full(z_wl, tau, u, hd)
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
+    tau = pc.tau_ref + theta
+    z_wl = pc.z_ref - x[2]
+    U = ct * u + st * w  # forward speed over the calm water, in the heading plane
+    ue = U if U > pc.u_floor else pc.u_floor
+    (drag, vert, mom, normal, l_p, b33, b53, a33, m33, m35,
+     m55) = planing_hydro(z_wl, tau, U, ue, hd)
     # damping on earth-frame heave (up) and pitch rates
-    ue = u if u > pc.u_floor else pc.u_floor
-    b33, b53, a33 = damping_parts(z_wl, tau, ue, hd)
     up_rate = st * u - ct * sf * v - ct * cf * w
     pitch_rate = cf * q - sf * r
     f_up = vert - hd.weight - b33 * up_rate + ue * hd.lcg * a33 * pitch_rate
-    mom += -b53 * up_rate - (ue * hd.lcg * hd.lcg * a33 + ue * pc.A53_ref) * pitch_rate
+    mom += -b53 * up_rate - (ue * hd.lcg * hd.lcg * a33 + ue * m35) * pitch_rate
     # heading frame (x forward horizontal, z down) -> body
     fx = -drag
     fz = -f_up
@@ -284,7 +293,7 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
     ax, az = pc.thrust_arm
     # side forces of hull and fin (the fin at the thrust point)
     x_f, A_f, C_La, steers = pc.fin
-    y_s, n_s = sway_yaw_force(u, v, r, delta, normal, tau, l_p - hd.lcg, x_f, hd.beta,
+    y_s, n_s = sway_yaw_force(U, v, r, delta, normal, tau, l_p - hd.lcg, x_f, hd.beta,
                               hd.rho, A_f, C_La, steers, pc.u_floor)
     d_q = disturbance * pitching_moment_signal(u, pc)
     out[0] = bx + tx
@@ -293,6 +302,10 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
     out[3] = -az * ty  # r x F, x-component: r_y F_z - r_z F_y with r_y = 0
     out[4] = mom + az * tx - ax * tz + pc.pitch_coupling * d_q
     out[5] = ax * ty + n_s + pc.heading_coupling * (d_q - disturbance * pc.D_q0)
+    # heave up -> w down: A_ww = A_33, A_wq = -A_35, A_qw = -A_53, A_qq = A_55 (Sec. 9.4.1)
+    out[6] = m33
+    out[7] = -m35
+    out[8] = m55
 
 
 @kernel(inline="always")  # into rk4_step: its four stage views then need no reference counts
@@ -306,8 +319,12 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
     nu = x[NU]
     tau = work[0:6]
     force = work[6:12]
+    m33 = m35 = m55 = 0.0
     if pc.model == MODEL_SAVITSKY:
-        planing_force(x, thrust, disturbance, pc, tau)
+        planing_force(x, thrust, disturbance, pc, work[0:9])  # tau, then the added mass
+        m33 = pc.m + work[6]
+        m35 = work[7]
+        m55 = pc.I_O[1][1] + work[8]
     else:
         generalized_force(x, thrust, disturbance, pc, tau)
     coriolis_force(pc.m, pc.r_g, pc.I_O, nu, force)
@@ -324,6 +341,10 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
         for j in range(6):
             acc += pc.M_inv[i][j] * tau[j]
         out[6 + i] = acc
+    if pc.model == MODEL_SAVITSKY:  # heave-pitch: the 2x2 block at the instantaneous state
+        det = m33 * m55 - m35 * m35
+        out[8] = (m55 * tau[2] - m35 * tau[4]) / det
+        out[10] = (m33 * tau[4] - m35 * tau[2]) / det
     eta_dot(eta, nu, out)
     out[DELTA] = rudder_rate(x[DELTA], rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)
 
@@ -354,3 +375,45 @@ def derivative(t: float, x: np.ndarray, inputs: tuple[float, float], disturbance
     derivative_into(np.asarray(x, dtype=float), thrust, float(inputs[1]), float(disturbance), pc,
                     np.zeros(18), out)
     return out
+
+
+def planing_regime(pc: PlantConstants, states: np.ndarray) -> dict[str, float | str]:
+    """Whether a MODEL_SAVITSKY run stayed in the planing model's domain (run attributes).
+
+    Parameters
+    ----------
+    pc : PlantConstants
+    states : ndarray, shape (n, 13)
+        Logged plant states.
+
+    Returns
+    -------
+    dict
+        ``planing_regime``: ``"ok"``, ``"left"`` (some sample had the hull out of the water
+        or a trim outside 0.1-20 deg, where the force model is not evaluated as written) or
+        ``"n/a"`` (the paper model); and the fractions of samples ``airborne``,
+        ``keel_beyond_hull`` (bow immersed: the prismatic hull is extrapolated forward),
+        ``trim_outside_domain`` and
+        ``trim_outside_savitsky`` (outside Savitsky's 2-15 deg; informative, the light boat
+        runs below 2 deg above about 12 kn).
+    """
+    if pc.model != MODEL_SAVITSKY:
+        return {"planing_regime": "n/a"}
+    hd = pc.hd
+    x = np.asarray(states, dtype=float).reshape(-1, N_STATE)
+    tau = pc.tau_ref + x[:, 4]
+    z_wl = pc.z_ref - x[:, 2]
+    t = np.maximum(tau, TAU_MIN)
+    L_K = hd.lcg + (hd.vcg * np.cos(t) - z_wl) / np.sin(t)
+    airborne = L_K <= 0.0
+    beyond = L_K > hd.L
+    domain = (tau < TAU_MIN) | (tau > 20.0 * DEG)
+    sav = (tau < TAU_VALID[0]) | (tau > TAU_VALID[1])
+    left = bool(np.any(airborne | domain))
+    return {
+        "planing_regime": "left" if left else "ok",
+        "airborne": float(np.mean(airborne)),
+        "keel_beyond_hull": float(np.mean(beyond)),
+        "trim_outside_domain": float(np.mean(domain)),
+        "trim_outside_savitsky": float(np.mean(sav)),
+    }

@@ -34,6 +34,10 @@ class Scenario:
     schedule : tuple of (time [s], thrust [N], rudder [rad])
         Commands for the ``open-loop`` controller.
     default_controller : str
+    overrides : tuple of (key, value)
+        Parameter overrides (dotted keys, values in the set's units) that define the
+        scenario's configuration, applied by :meth:`params`; e.g. ``porpoising`` moves the
+        physical boat's CG aft.
     """
 
     id: str
@@ -49,6 +53,11 @@ class Scenario:
     default_controller: str = "pptsmc-2nd"
     paper_section: str = ""
     notes: tuple[str, ...] = field(default_factory=tuple)
+    overrides: tuple[tuple[str, float], ...] = ()
+
+    def params(self, p):  # type: ignore[no-untyped-def]
+        """``p`` with the scenario's :attr:`overrides` applied (``p`` itself if none)."""
+        return p.replace(dict(self.overrides)) if self.overrides else p
 
     def reference_constants(self) -> ReferenceConstants:
         """The compiled form of the references."""
@@ -99,6 +108,8 @@ class Scenario:
 _MULTI_STEP = tuple((t, kn * KNOT) for t, kn in ((0.0, 10.0), (20.0, 15.0), (40.0, 20.0),
                                                   (60.0, 25.0)))
 _SINE = (30.0 * DEG, 0.157)
+# 5 -> 25 kn over 120 s as 1-s steps of 1/6 kn (references are piecewise constant), then held
+_RAMP = tuple((float(i), (5.0 + 20.0 * i / 120.0) * KNOT) for i in range(121))
 
 SCENARIOS: dict[str, Scenario] = {
     s.id: s
@@ -144,6 +155,23 @@ SCENARIOS: dict[str, Scenario] = {
             duration_s=60.0, surge_steps=((0.0, 15.0 * KNOT),),
             schedule=((0.0, 200.0, 0.0), (10.0, 200.0, 1.0 * DEG)),
             default_controller="open-loop",
+        ),
+        Scenario(
+            "speed-ramp", 1,
+            "Surge 5 -> 25 kn over 120 s (1-s steps of 1/6 kn), then held 30 s; heading held "
+            "at 0: trim, sinkage, resistance and porpoising margin against speed (issue 10).",
+            duration_s=150.0, surge_steps=_RAMP, u0=5.0 * KNOT,
+            notes=("compare with uph.model.equilibrium(p, u) along the run",),
+        ),
+        Scenario(
+            "porpoising", 1,
+            "The physical boat with its CG 48 mm aft (planing.lcg 0.40 m, r_y 0.5 m) at 10 kn, "
+            "where its heave-pitch linearisation is unstable (+0.48 /s, 2.3 Hz), with the "
+            "paper's sine heading command 30 deg sin(0.157 t), 120 s (issue 10).",
+            duration_s=120.0, surge_steps=((0.0, 10.0 * KNOT),), heading_sine=_SINE,
+            u0=10.0 * KNOT, overrides=(("planing.lcg", 0.40),),
+            notes=("porpoising emerges from the planing hydrodynamics of planing.hydrodynamics "
+                   "= 'savitsky'; the paper model has no such mode",),
         ),
     )
 }
