@@ -322,9 +322,16 @@ def added_mass(z_wl: float, tau: float, h: HullData) -> tuple[float, float, floa
 @kernel
 def added_mass_of_lengths(L_K: float, L_C: float, x_s: float, tau: float,
                           h: HullData) -> tuple[float, float, float]:
-    """(A_33, A_35 = A_53, A_55) of :func:`added_mass` from the wetted lengths."""
+    """(A_33, A_35 = A_53, A_55) of :func:`added_mass` from the wetted lengths.
+
+    The strip sum stops at the bow: a keel longer than ``h.L`` (bow immersed) has its
+    forward excess dropped, so the added inertia stays that of the hull.
+    """
     if L_K <= 0.0:
         return 0.0, 0.0, 0.0
+    if L_K > h.L:
+        L_C = max(L_C - (L_K - h.L), 0.0)
+        L_K = h.L
     x_g = L_K - h.lcg
     x_dry = x_s if x_s < L_K else L_K
     kappa = (1.0 + h.z_max) * tau
