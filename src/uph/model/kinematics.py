@@ -86,9 +86,14 @@ def eta_dot(eta: np.ndarray, nu: np.ndarray, out: np.ndarray) -> None:
     out : ndarray, shape (>= 6,)
         Receives the pose derivative.
     """
-    cf, sf = math.cos(eta[3]), math.sin(eta[3])
-    ct, st = math.cos(eta[4]), math.sin(eta[4])
-    cp, sp = math.cos(eta[5]), math.sin(eta[5])
+    eta_dot_trig(math.cos(eta[3]), math.sin(eta[3]), math.cos(eta[4]), math.sin(eta[4]),
+                 math.cos(eta[5]), math.sin(eta[5]), nu, out)
+
+
+@kernel(inline="always")
+def eta_dot_trig(cf: float, sf: float, ct: float, st: float, cp: float, sp: float,
+                 nu: np.ndarray, out: np.ndarray) -> None:
+    """:func:`eta_dot` with cos/sin of roll, pitch and yaw given (a caller that has them)."""
     u, v, w, p, q, r = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
     out[0] = cp * ct * u + (-sp * cf + cp * st * sf) * v + (sp * sf + cp * cf * st) * w
     out[1] = sp * ct * u + (cp * cf + sf * st * sp) * v + (-cp * sf + st * sp * cf) * w

@@ -32,7 +32,7 @@ from uph.model.planing_hull import equilibrium_of, hull_data_from, hull_forces_f
 from uph.params.sets import Params
 
 
-@kernel
+@kernel(inline="always")
 def sway_yaw_force(U: float, v: float, r: float, delta: float, normal: float, tau: float,
                    x_p: float, x_f: float, beta: float, rho: float, A_f: float, C_La: float,
                    steers: float, u_floor: float) -> tuple[float, float]:

@@ -164,7 +164,7 @@ def wetted_lengths(z_wl: float, tau: float, h: HullData) -> tuple[float, float, 
     return L_K, L_C, x_s, (L_K + L_C) / (2.0 * h.b)
 
 
-@kernel
+@kernel(inline="always")
 def planing_hydro(z_wl: float, tau: float, U: float, U_d: float,
                   h: HullData) -> tuple[float, float, float, float, float, float, float, float,
                                         float, float, float]:
@@ -183,8 +183,15 @@ def planing_hydro(z_wl: float, tau: float, U: float, U_d: float,
     """
     if tau < TAU_MIN:
         tau = TAU_MIN
-    sin_t = math.sin(tau)
-    cos_t = math.cos(tau)
+    return planing_hydro_sc(z_wl, tau, math.sin(tau), math.cos(tau), U, U_d, h)
+
+
+@kernel(inline="always")
+def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: float,
+                     U_d: float, h: HullData) -> tuple[float, float, float, float, float, float,
+                                                       float, float, float, float, float]:
+    """:func:`planing_hydro` with sin(tau), cos(tau) given (the plant has them from the
+    pitch angle); ``tau`` >= TAU_MIN."""
     L_K = h.lcg + (h.vcg * cos_t - z_wl) / sin_t
     if L_K <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
@@ -319,7 +326,7 @@ def added_mass(z_wl: float, tau: float, h: HullData) -> tuple[float, float, floa
     return a33, a35, a35, a55
 
 
-@kernel
+@kernel(inline="always")
 def added_mass_of_lengths(L_K: float, L_C: float, x_s: float, tau: float,
                           h: HullData) -> tuple[float, float, float]:
     """(A_33, A_35 = A_53, A_55) of :func:`added_mass` from the wetted lengths.

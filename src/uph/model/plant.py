@@ -37,7 +37,7 @@ from uph.model.hydrostatics import (
     restoring_force,
     restoring_vector,
 )
-from uph.model.kinematics import eta_dot
+from uph.model.kinematics import eta_dot, eta_dot_trig
 from uph.model.manoeuvring import sway_yaw_force
 from uph.model.planing import (
     mean_velocity_ratio,
@@ -54,6 +54,7 @@ from uph.model.planing_hull import (
     equilibrium_of,
     hull_data_from,
     planing_hydro,
+    planing_hydro_sc,
 )
 from uph.model.rigid_body import coriolis_force, inertia_about_origin, mass_matrix
 from uph.model.rudder import rudder_rate, rudder_yaw_moment
@@ -118,6 +119,7 @@ class PlantConstants(NamedTuple):
     thrust_arm: tuple[float, float]
     fin: tuple[float, float, float, float]
     u_floor: float
+    trig_ref: tuple[float, float]
 
 
 def total_mass_matrix(p: Params) -> np.ndarray:
@@ -168,6 +170,7 @@ def _savitsky_constants(p: Params) -> dict:
         "model": MODEL_SAVITSKY, "hd": hd, "tau_ref": tau_r, "z_ref": z_r, "A33_ref": a33,
         "A53_ref": a53, "thrust_dir": (math.cos(a0), math.sin(a0)), "thrust_arm": arm,
         "fin": (dl, p.fin.A_f, p.fin.C_La, p.fin.steers), "u_floor": p.resistance.u_blend,
+        "trig_ref": (math.sin(tau_r), math.cos(tau_r)),
     }
 
 
@@ -181,7 +184,7 @@ def plant_constants(p: Params) -> PlantConstants:
         "D": _tuples(damping_vector(p.damping)), "G": _tuples(restoring_vector(p.restoring)),
         "model": MODEL_PAPER, "hd": hull_data_from(p), "tau_ref": 0.0, "z_ref": 0.0,
         "A33_ref": 0.0, "A53_ref": 0.0, "thrust_dir": (1.0, 0.0), "thrust_arm": (0.0, 0.0),
-        "fin": (0.0, 0.0, 0.0, 0.0), "u_floor": p.resistance.u_blend}
+        "fin": (0.0, 0.0, 0.0, 0.0), "u_floor": p.resistance.u_blend, "trig_ref": (0.0, 1.0)}
     return PlantConstants(
         m=h.m,
         r_g=(h.x_g, h.y_g, h.z_g),
@@ -244,7 +247,7 @@ def generalized_force(x: np.ndarray, thrust: float, disturbance: float, pc: Plan
     )
 
 
-@kernel
+@kernel(inline="always")
 def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantConstants,
                   out: np.ndarray) -> None:
     """Write tau of MODEL_SAVITSKY into out[:6]: planing hydrodynamics, gravity, thrust.
@@ -272,8 +275,14 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
     z_wl = pc.z_ref - x[2]
     U = ct * u + st * w  # forward speed over the calm water, in the heading plane
     ue = U if U > pc.u_floor else pc.u_floor
-    (drag, vert, mom, normal, l_p, b33, b53, a33, m33, m35,
-     m55) = planing_hydro(z_wl, tau, U, ue, hd)
+    if tau >= TAU_MIN:  # sin, cos of tau_ref + theta by the addition theorem
+        s_t = pc.trig_ref[0] * ct + pc.trig_ref[1] * st
+        c_t = pc.trig_ref[1] * ct - pc.trig_ref[0] * st
+        (drag, vert, mom, normal, l_p, b33, b53, a33, m33, m35,
+         m55) = planing_hydro_sc(z_wl, tau, s_t, c_t, U, ue, hd)
+    else:
+        (drag, vert, mom, normal, l_p, b33, b53, a33, m33, m35,
+         m55) = planing_hydro(z_wl, tau, U, ue, hd)
     # damping on earth-frame heave (up) and pitch rates
     up_rate = st * u - ct * sf * v - ct * cf * w
     pitch_rate = cf * q - sf * r
@@ -295,7 +304,9 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
     x_f, A_f, C_La, steers = pc.fin
     y_s, n_s = sway_yaw_force(U, v, r, delta, normal, tau, l_p - hd.lcg, x_f, hd.beta,
                               hd.rho, A_f, C_La, steers, pc.u_floor)
-    d_q = disturbance * pitching_moment_signal(u, pc)
+    d_q = 0.0
+    if disturbance != 0.0 and (pc.pitch_coupling != 0.0 or pc.heading_coupling != 0.0):
+        d_q = disturbance * pitching_moment_signal(u, pc)
     out[0] = bx + tx
     out[1] = sf * bz1 + ty + y_s
     out[2] = cf * bz1 + tz
@@ -306,12 +317,19 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
     out[6] = m33
     out[7] = -m35
     out[8] = m55
+    # the roll and pitch trigonometry, for the kinematics
+    out[9] = cf
+    out[10] = sf
+    out[11] = ct
+    out[12] = st
 
 
 @kernel(inline="always")  # into rk4_step: its four stage views then need no reference counts
 def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance: float,
                     pc: PlantConstants, work: np.ndarray, out: np.ndarray) -> None:
     """Write x_dot into ``out`` (13,), using ``work`` (>= 18,) as scratch; no allocation.
+
+    (MODEL_SAVITSKY uses work[0:13]: tau, the heave-pitch added mass, roll/pitch trig.)
 
     The composition of eqs (1)-(4), (13), (39), (43), (64)-(66) and the completions.
     """
@@ -320,11 +338,14 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
     tau = work[0:6]
     force = work[6:12]
     m33 = m35 = m55 = 0.0
+    cf = sf = st = 0.0
+    ct = 1.0
     if pc.model == MODEL_SAVITSKY:
-        planing_force(x, thrust, disturbance, pc, work[0:9])  # tau, then the added mass
+        planing_force(x, thrust, disturbance, pc, work[0:13])  # tau, added mass, trig
         m33 = pc.m + work[6]
         m35 = work[7]
         m55 = pc.I_O[1][1] + work[8]
+        cf, sf, ct, st = work[9], work[10], work[11], work[12]
     else:
         generalized_force(x, thrust, disturbance, pc, tau)
     coriolis_force(pc.m, pc.r_g, pc.I_O, nu, force)
@@ -345,7 +366,10 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
         det = m33 * m55 - m35 * m35
         out[8] = (m55 * tau[2] - m35 * tau[4]) / det
         out[10] = (m33 * tau[4] - m35 * tau[2]) / det
-    eta_dot(eta, nu, out)
+    if pc.model == MODEL_SAVITSKY:
+        eta_dot_trig(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]), nu, out)
+    else:
+        eta_dot(eta, nu, out)
     out[DELTA] = rudder_rate(x[DELTA], rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)
 
 
