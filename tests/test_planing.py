@@ -182,3 +182,62 @@ def test_surge_resistance_opposes_motion(paper_params, u):
 @given(st.floats(-30.0, 30.0), st.floats(0.0, 5.0))
 def test_surge_resistance_monotone(paper_params, u, du):
     assert R(u + du, paper_params) >= R(u, paper_params)
+
+
+# ------------------------------------------------ issue 10: the physical boat's scenarios
+
+
+def test_equilibrium_curve_matches_equilibrium():
+    import numpy as np
+
+    import uph
+    from uph.units import KNOT
+
+    p = uph.params.load("physical")
+    kn = np.array([0.0, 10.0, 20.0])
+    c = uph.model.equilibrium_curve(p, kn * KNOT)
+    assert np.isnan(c["trim"][0])  # no equilibrium at rest: nan, not an error
+    eq = uph.model.equilibrium(p, 20 * KNOT)
+    assert c["trim"][2] == eq.trim and c["thrust"][2] == eq.thrust
+    assert c["margin"][1] == uph.model.porpoising_margin(p, 10 * KNOT)[0]
+
+
+def test_porpoising_scenario_porpoises_and_tracks():
+    """The `porpoising` scenario's configuration porpoises in closed loop (PPTSMC_2nd), the
+    heading still tracks the sine within a few degrees; the same scenario on the physical
+    boat's own LCG does not porpoise."""
+    import numpy as np
+
+    import uph
+    from uph.model.plant import plant_constants
+    from uph.scenarios import get_scenario
+    from uph.units import DEG
+
+    sc = get_scenario("porpoising")
+    base = uph.params.load("physical")
+    for p, porpoises in ((sc.params(base), True), (base, False)):
+        ds = uph.simulate("porpoising", "pptsmc-2nd", model=p, duration=40.0)
+        late = ds.time.values > 20
+        pitch_p2p = np.ptp(ds.eta.values[late, 4]) / DEG
+        err = np.abs(ds.heading_error.values[late]).max() / DEG
+        assert (pitch_p2p > 2.0) == porpoises
+        assert err < 3.0
+        states = np.column_stack([ds.eta.values, ds.nu.values, ds.delta.values])
+        assert uph.model.planing_regime(plant_constants(p), states)["planing_regime"] == "ok"
+
+
+def test_speed_ramp_follows_the_equilibrium():
+    """speed-ramp on `physical`: at the held 25 kn the mean trim is the equilibrium's."""
+    import numpy as np
+
+    import uph
+    from uph.model.plant import plant_constants
+    from uph.units import DEG, KNOT
+
+    p = uph.params.load("physical")
+    ds = uph.simulate("speed-ramp", "pptsmc-2nd", model=p)
+    pc = plant_constants(p)
+    late = ds.time.values > 140
+    trim = (pc.tau_ref + ds.eta.values[late, 4]).mean()
+    assert ds.u.values[late].mean() == pytest.approx(25 * KNOT, rel=0.01)
+    assert trim / DEG == pytest.approx(uph.model.equilibrium(p, 25 * KNOT).trim / DEG, abs=0.1)

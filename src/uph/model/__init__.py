@@ -17,6 +17,7 @@ from uph.model.planing import (
 from uph.model.planing_hull import (
     Equilibrium,
     equilibrium,
+    equilibrium_curve,
     heave_pitch_matrices,
     porpoising_margin,
 )
@@ -30,6 +31,7 @@ __all__ = [
     "sway_yaw_derivatives",
     "planing_regime",
     "equilibrium",
+    "equilibrium_curve",
     "heave_pitch_matrices",
     "porpoising_margin",
     "added_mass_matrix",

@@ -597,3 +597,36 @@ def porpoising_margin(p: Params, u: float) -> tuple[float, float]:
     eigenvalue (openplaning's settling time reads ``eigVals[0]``).
     """
     return eigen_margin(*heave_pitch_matrices(p, u))
+
+
+def equilibrium_curve(p: Params, speeds: np.ndarray) -> dict[str, np.ndarray]:
+    """The steady state and porpoising margin against speed (the speed-ramp overlay).
+
+    Parameters
+    ----------
+    p : Params
+    speeds : array_like
+        Forward speeds [m/s].
+
+    Returns
+    -------
+    dict of ndarray
+        ``speed`` [m/s], ``trim`` [rad], ``cg_height`` [m], ``wetted_keel``,
+        ``wetted_chine`` [m], ``resistance``, ``thrust`` [N], ``margin`` [1/s],
+        ``frequency`` [Hz]; nan where a speed has no valid equilibrium.
+    """
+    h = hull_data_from(p)
+    names = ("trim", "cg_height", "wetted_keel", "wetted_chine", "resistance", "thrust",
+             "margin", "frequency")
+    u = np.asarray(speeds, dtype=float).ravel()
+    out = {k: np.full(u.shape, np.nan) for k in names}
+    for i, ui in enumerate(u):
+        try:
+            eq = equilibrium_of(h, float(ui), keys=_KEYS)
+        except ParameterError:
+            continue
+        growth, freq = eigen_margin(*matrices_of(h, eq))
+        for k, v in zip(names, (eq.trim, eq.cg_height, eq.wetted_keel, eq.wetted_chine,
+                                eq.resistance, eq.thrust, growth, freq), strict=True):
+            out[k][i] = v
+    return {"speed": u, **out}
