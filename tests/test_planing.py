@@ -228,7 +228,6 @@ def test_porpoising_scenario_porpoises_and_tracks():
 
 def test_speed_ramp_follows_the_equilibrium():
     """speed-ramp on `physical`: at the held 25 kn the mean trim is the equilibrium's."""
-    import numpy as np
 
     import uph
     from uph.model.plant import plant_constants
