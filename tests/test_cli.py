@@ -105,6 +105,8 @@ def test_list_shows_ids_and_units(capsys):
 
 def test_diverged_run_exits_1(capsys):
     code = main(["run", "paper-porpoising", "--controller", "ptsmc-2nd", "--model", "physical",
+                 "--set", "planing.hydrodynamics=paper",  # the constant springs (issue 10)
+                 "--set", "disturbance.pitch_coupling=1",
                  "--set", "restoring.K_55=0", "--set", "damping.D_55=0"])
     assert code == 1
     err = capsys.readouterr().err.strip().splitlines()
