@@ -26,6 +26,10 @@ from uph.units import DEG
 
 PAPER = uph.params.load("paper")
 PHYSICAL = uph.params.load("physical")
+# The constant-completion plant with D_q on pitch, as `physical` was before issue 10 gave it
+# planing hydrodynamics; the tests below that write out its springs and eq (64) use it.
+CONSTANT = {"planing.hydrodynamics": "paper", "disturbance.pitch_coupling": 1.0}
+PHYSICAL_CONSTANT = PHYSICAL.replace(CONSTANT)
 
 FORCES_OFF = {
     **{f"damping.D_{i}{i}": 0.0 for i in range(1, 7)},
@@ -96,7 +100,7 @@ def test_damping_never_adds_energy(variant, nu0):
 # ----------------------------------------------------------------- RK4 order of accuracy
 
 
-@pytest.mark.parametrize(("p", "disturbance"), [(PAPER, False), (PHYSICAL, True)],
+@pytest.mark.parametrize(("p", "disturbance"), [(PAPER, False), (PHYSICAL_CONSTANT, True)],
                          ids=["paper", "physical+Dq"])
 def test_rk4_converges_with_order_four(p, disturbance):
     pc = plant_constants(p)
@@ -154,7 +158,8 @@ U_STEADY = (200.0 + 45.0) / 30.2  # T = R(u) for T = 200 N, eq (64) in m/s
 
 @pytest.mark.parametrize("model", ["paper", "physical"])
 def test_straight_run_settles(model):
-    ds = uph.simulate("straight-run", model=model, duration=120.0)
+    ds = uph.simulate("straight-run", model=PAPER if model == "paper" else PHYSICAL_CONSTANT,
+                      duration=120.0)
     t, u, theta = ds.time.values, ds.u.values, ds.theta.values
     assert np.all(np.isfinite(ds.eta.values)) and np.all(np.isfinite(ds.nu.values))
     dudt = np.gradient(u, t)
@@ -169,12 +174,12 @@ def test_straight_run_settles(model):
 
 def test_physical_trim_under_the_pitching_moment():
     sc = dataclasses.replace(uph.scenarios.get_scenario("straight-run"), disturbance=True)
-    ds = uph.simulate(sc, model="physical", duration=120.0)
+    ds = uph.simulate(sc, model=PHYSICAL_CONSTANT, duration=120.0)
     t, theta, u = ds.time.values, ds.theta.values, ds.u.values
     assert u[-1] == pytest.approx(U_STEADY, rel=1e-6)
     assert np.ptp(theta[t >= 110.0]) < 1e-9
-    d_q = uph.model.pitching_moment(PHYSICAL.hull, float(u[-1]))
-    assert theta[-1] == pytest.approx(d_q / PHYSICAL.restoring.K_55, rel=1e-6)
+    d_q = uph.model.pitching_moment(PHYSICAL_CONSTANT.hull, float(u[-1]))
+    assert theta[-1] == pytest.approx(d_q / PHYSICAL_CONSTANT.restoring.K_55, rel=1e-6)
     assert theta[-1] / DEG == pytest.approx(-2.4, abs=0.1)  # notes 2.K: about -2.4 deg
     # D_q acts on pitch only in the physical model: the heading stays put
     assert np.abs(ds.psi.values).max() < 1e-12
@@ -222,7 +227,7 @@ def test_divergence_raises_with_time_and_state(overrides):
     tilt = PHYSICAL.replace(overrides).limits.tilt_max
     with pytest.raises(SimulationDiverged) as info:
         uph.simulate("paper-porpoising", controller="pptsmc-2nd", model="physical",
-                     overrides=overrides, duration=20.0)
+                     overrides={**CONSTANT, **overrides}, duration=20.0)
     err = info.value
     assert 0.0 < err.time < 20.0
     assert set(err.state) == {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q",

@@ -231,8 +231,8 @@ def test_same_seed_same_table_any_cluster(reference: tuple[Path, pd.DataFrame, s
 
 
 def test_diverging_runs_are_rows_not_a_crash(cluster_address: str, tmp_path: Path) -> None:
-    # Physical model: with a weak pitch spring the pitching moment tips the boat past
-    # limits.tilt_max within a second or so; with a stiff one it does not.
+    # Physical model (planing hydrodynamics, issue 10): starting from rest the hull pitches
+    # by about 3 deg within the first second; a tilt limit below that is a divergence.
     study = loads_study("""\
 scenario = "paper-porpoising"
 model = "physical"
@@ -242,16 +242,16 @@ seed = 3
 duration = 3.0
 chunk_size = 5
 [vary]
-"restoring.K_55" = { uniform = [0.0, 40.0] }
+"limits.tilt_max" = { uniform = [0.5, 10.0] }
 """)
     res = run_study(study, tmp_path / "div", scheduler=cluster_address, progress=False)
     df = _read(tmp_path / "div")
     assert len(df) == 12 and res.counts["error"] == 0
     assert res.counts["diverged"] > 0 and res.counts["ok"] > 0
     bad = df[df["status"] == "diverged"]
-    assert bad["message"].str.contains("beyond 60 deg").all()
+    assert bad["message"].str.contains("beyond").all()
     assert bad[list(METRIC_COLUMNS)].isna().all().all()
-    assert bad["restoring.K_55"].max() < df.loc[df["status"] == "ok", "restoring.K_55"].min()
+    assert bad["limits.tilt_max"].max() < df.loc[df["status"] == "ok", "limits.tilt_max"].min()
     html = (tmp_path / "div" / "summary.html").read_text()
     assert "Failed runs" in html and "diverged" in html
 
