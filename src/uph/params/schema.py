@@ -96,6 +96,7 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "x_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, forward"),
         "y_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, starboard"),
         "z_g": Spec("m", lo=-10, hi=10, doc="CG position from the body origin, down"),
+        "L": Spec("m", **POS, doc="hull length (transom to bow), bounds the wetted keel"),
     },
     "planing": {
         "rho": Spec("kg/m^3", **POS, doc="water density", plausible=(990.0, 1035.0)),
@@ -113,6 +114,8 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "a": Spec("m", doc="lever arm of D_f about the CG, eq (12)"),
         "c": Spec("m", doc="lever arm of N about the CG, eq (12)"),
         "f": Spec("m", doc="lever arm of T about the CG, eq (12)"),
+        "lcg": Spec("m", **POS, doc="longitudinal CG, forward of the transom (Savitsky)"),
+        "vcg": Spec("m", **NONNEG, doc="vertical CG, above the keel (Savitsky)"),
     },
     "resistance": {
         "R_1": Spec("N s/m", **NONNEG, doc="slope of the surge resistance, eq (64)"),
@@ -146,6 +149,8 @@ SCHEMA: dict[str, dict[str, Spec]] = {
     "thrust": {
         "min": Spec("N", doc="lowest thrust the propeller gives"),
         "max": Spec("N", **POS, doc="highest thrust the propeller gives"),
+        "l_T": Spec("m", **NONNEG, doc="thrust point, forward of the transom"),
+        "v_T": Spec("m", doc="thrust point, above the keel"),
     },
     "disturbance": {
         "pitch_coupling": Spec("1", lo=0.0, hi=1.0,
@@ -192,6 +197,12 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "rate_hz": Spec("Hz", **POS, hi=1e5, doc="controller sample rate (zero-order hold)",
                         plausible=(5.0, 1e4)),
     },
+    "fin": {
+        "A_f": Spec("m^2", **NONNEG, doc="lateral area of the skeg / lower unit (thrust point)"),
+        "C_La": Spec("1", **NONNEG, doc="lift slope of that fin [1/rad]"),
+        "steers": Spec("1", lo=0.0, hi=1.0,
+                       doc="1: the lower unit turns with the thrust (outboard), 0: a fixed skeg"),
+    },
     "limits": {
         "tilt_max": Spec("rad", lo=0.0, hi=HALF_PI, lo_open=True, hi_open=True,
                          doc="|roll| or |pitch| beyond this is divergence",
@@ -234,11 +245,14 @@ SCHEMA: dict[str, dict[str, Spec]] = {
 }
 
 CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
+    "planing": {"hydrodynamics": ("paper", "savitsky")},
     "controller": {"gamma_rule": ("table", "theory"), "prescribed_sign": ("proof", "printed")},
 }
 """String-valued keys and their allowed values."""
 
 CHOICE_DOCS = {
+    "planing.hydrodynamics": "heave/pitch/surge/sway/yaw of the plant: the paper's constant "
+    "completions ('paper') or Savitsky-Faltinsen planing hydrodynamics ('savitsky', issue 10)",
     "controller.prescribed_sign": "sign of u_rpr, eq (62): +c_r4|Lambda| as its proof needs "
     "('proof') or -c_r4 Lambda as printed ('printed', E-F9)",
     "controller.gamma_rule": "gamma from Table 4 ('table') or gamma = 1 - 2p as the proof needs "

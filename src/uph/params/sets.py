@@ -30,6 +30,9 @@ class Planing:
     a: float
     c: float
     f: float
+    lcg: float
+    vcg: float
+    hydrodynamics: str = "paper"
 
 
 @dataclass(frozen=True)
@@ -46,6 +49,7 @@ class Hull:
     x_g: float
     y_g: float
     z_g: float
+    L: float
     planing: Planing | None = field(default=None, compare=False, repr=False)
     """The hull's Savitsky data (the same object as ``Params.planing``)."""
 
@@ -110,6 +114,8 @@ class Thrust:
 
     min: float
     max: float
+    l_T: float
+    v_T: float
 
 
 @dataclass(frozen=True)
@@ -168,6 +174,15 @@ class ControllerGains:
 
 
 @dataclass(frozen=True)
+class Fin:
+    """Skeg or outboard lower unit at the thrust point: its side force in sway and yaw."""
+
+    A_f: float
+    C_La: float
+    steers: float
+
+
+@dataclass(frozen=True)
 class Limits:
     """Envelope beyond which a simulation counts as diverged."""
 
@@ -222,6 +237,7 @@ SECTIONS: dict[str, type] = {
     "limits": Limits,
     "environment": Environment,
     "sensors": Sensors,
+    "fin": Fin,
 }
 
 
@@ -253,6 +269,7 @@ class Params:
     disturbance: Disturbance
     controller: ControllerGains
     limits: Limits
+    fin: Fin
     environment: Environment = field(default_factory=Environment)
     sensors: Sensors = field(default_factory=Sensors)
     entries: dict[str, Entry] = field(default_factory=dict, compare=False, repr=False)
