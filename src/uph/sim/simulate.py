@@ -29,7 +29,15 @@ from uph.control import autopilot
 from uph.control.protocol import Command, CompiledController, Measurement, Reference, compile_kernel
 from uph.control.registry import BUILTIN_SPECS, Controller, build, controller_constants
 from uph.errors import ControllerError, ParameterError, SimulationDiverged
-from uph.model.plant import DOF, ETA_NAMES, N_STATE, NU_NAMES, PlantConstants, plant_constants
+from uph.model.plant import (
+    DOF,
+    ETA_NAMES,
+    N_STATE,
+    NU_NAMES,
+    PlantConstants,
+    planing_regime,
+    plant_constants,
+)
 from uph.params import NAMED_SETS, Params, boat_and_design, load
 from uph.scenarios.references import ReferenceConstants
 from uph.scenarios.registry import Scenario, get_scenario
@@ -272,7 +280,7 @@ def _setup(scenario: str | Scenario, controller: Any, model: str | Params, dt: f
            log_rate_hz: float | None) -> _Setup:
     """Validate the inputs, flatten the constants and allocate every array the loop uses."""
     sc = get_scenario(scenario) if isinstance(scenario, str) else scenario
-    nominal = nominal_params(model)
+    nominal = sc.params(nominal_params(model))  # the scenario's configuration of the boat
     p, p_design = boat_and_design(nominal, overrides)
     ctrl = resolve_controller(controller, sc, p_design)
     model_id = model if isinstance(model, str) else p.name
@@ -354,6 +362,10 @@ def _run(scenario: str | Scenario, controller: Any, model: str | Params, dt: flo
         "params": json.dumps(p.to_dict(), sort_keys=True),
         "design_params": json.dumps(s.design.to_dict(), sort_keys=True),
     }
+    # Whether the run stayed where the planing force model holds (logged samples; issue 10).
+    regime = planing_regime(s.pc, s.logs.x[:n])
+    attrs.update({k if k == "planing_regime" else f"planing_fraction_{k}": v
+                  for k, v in regime.items()})
     accs = s.accs._replace(steps=s.accs.steps[: s.n_surge_steps])
     return _Run(s.logs, n, attrs, accs, s.ctrl.diag_names, kind == KIND_BUILTIN)
 
