@@ -27,6 +27,7 @@ from uph.control.baselines import (
 )
 from uph.control.protocol import ActuatorLimits, limit_command
 from uph.errors import ParameterError
+from uph.model.nomoto import yaw_design_model
 from uph.model.plant import plant_constants
 from uph.scenarios import get_scenario
 from uph.scenarios.references import reference_at
@@ -114,9 +115,14 @@ def test_baselines_are_registered_ids_built_from_the_nominal_parameters() -> Non
         assert isinstance(ctrl, CompiledController) and ctrl.id == cid
         assert ctrl.diag_names[:len(common.COMMON_DIAG)] == common.COMMON_DIAG
     # the factory reads the parameters it is given: a slower rudder, a lower bandwidth
-    slow = P.replace({"rudder.t_d": 1.8})
-    assert make_pid(slow).constants[pid.K_KP] == pytest.approx(
-        make_pid(P).constants[pid.K_KP] / 4)
+    # (t_d 0.9 -> 0.8 s keeps 2 zeta w_n I_z above N_r, so K_p = I_z w_n^2 scales as 1/t_d^2)
+    fast = P.replace({"rudder.t_d": 0.8})
+    assert make_pid(fast).constants[pid.K_KP] == pytest.approx(
+        make_pid(P).constants[pid.K_KP] * (0.9 / 0.8) ** 2)
+    # a much slower rudder: the boat's own damping exceeds the target, w_n = N_r/(2 I_z)
+    yaw = yaw_design_model(P)
+    assert make_pid(P.replace({"rudder.t_d": 1.8})).constants[pid.K_KP] == pytest.approx(
+        yaw.I_z * (yaw.N / (2.0 * yaw.I_z)) ** 2)
 
 
 def test_bad_knobs_are_one_line_parameter_errors() -> None:

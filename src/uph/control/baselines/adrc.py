@@ -46,7 +46,6 @@ from uph.control.baselines.common import (
     S_STARTED,
     bandwidth,
     common_constants,
-    effective_yaw_inertia,
     lag_inversion,
     observer_bandwidth,
     rudder_gain,
@@ -57,6 +56,7 @@ from uph.control.baselines.common import (
 from uph.control.protocol import CompiledController
 from uph.control.terms import wrap_angle
 from uph.jit import kernel
+from uph.model.nomoto import yaw_design_model
 from uph.params.sets import Params
 
 K_WC, K_L1, K_L2, K_L3, K_L4 = range(N_COMMON, N_COMMON + 5)
@@ -158,7 +158,8 @@ def make_adrc(p: Params, *, kappa: float = DEFAULT_KAPPA,
     """
     omega_c = bandwidth(p, kappa)
     omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
-    a = p.damping.D_66 / effective_yaw_inertia(p)
+    yaw = yaw_design_model(p)
+    a = yaw.N / yaw.I_z
     constants = np.array([*common_constants(p, surge_pt), omega_c, *adrc_eso_gains(omega_o, a)])
     assert len(constants) == N_CONST
     return CompiledController("adrc", adrc_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,

@@ -6,7 +6,10 @@ paper's laws (46), e = psi_d - psi (a positive rudder angle reduces a positive e
     I_z psi'' = -N_r psi' + x_delta P_u sin(delta) + d(t),   t_d delta' + delta = u_r
 
 with I_z the effective yaw inertia 1/[M^-1]_66 (added mass included, as
-:func:`uph.control.controller_constants`), N_r = D_66, and the rudder's slew and angle limits.
+:func:`uph.control.controller_constants`), N_r and x_delta of the nominal boat's first-order
+yaw model (:func:`uph.model.nomoto.yaw_design_model`: D_66 and x_delta for the paper's
+completions, a reduction of the planing hull's sway-yaw model at 15 kn for the physical boat),
+and the rudder's slew and angle limits.
 Here a = N_r/I_z [1/s] and b = x_delta P_u/I_z [1/s^2]; psi' is the heading rate of the Euler
 kinematics (eq 1, as the built-in laws use, E-A7), equal to r at level attitude; the
 difference goes into the lumped disturbance.
@@ -34,6 +37,7 @@ from uph.control.surge import surge_coupling, surge_integrand, surge_law
 from uph.errors import ParameterError
 from uph.jit import kernel
 from uph.model.kinematics import heading_rate
+from uph.model.nomoto import yaw_design_model
 from uph.model.plant import total_mass_matrix
 from uph.model.rudder import rudder_rate
 from uph.params.sets import Params
@@ -122,7 +126,8 @@ def common_constants(p: Params, surge_pt: bool = False) -> list[float]:
     """
     M_inv = np.linalg.inv(total_mass_matrix(p))
     g = p.controller
-    return [1.0 / M_inv[0, 0], 1.0 / M_inv[5, 5], p.damping.D_66, p.rudder.x_delta,
+    yaw = yaw_design_model(p)
+    return [1.0 / M_inv[0, 0], yaw.I_z, yaw.N, yaw.x_delta,
             p.rudder.t_d, p.rudder.delta_max, p.rudder.rate_max, p.thrust.min, p.thrust.max,
             g.P_min, p.hull.x_g, p.hull.y_g, p.hull.z_g, g.c_u1, g.c_u2, g.c_u3, g.k_u1, g.k_u2,
             g.eps_u, float(surge_pt), g.p_u, g.T_cu, g.gamma_u_eff]

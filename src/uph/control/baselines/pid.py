@@ -38,7 +38,6 @@ from uph.control.baselines.common import (
     S_INTEGRAL,
     bandwidth,
     common_constants,
-    effective_yaw_inertia,
     limit_direction,
     measured_heading_rate,
     positive,
@@ -50,6 +49,7 @@ from uph.control.protocol import CompiledController
 from uph.control.terms import wrap_angle
 from uph.errors import ParameterError
 from uph.jit import kernel
+from uph.model.nomoto import yaw_design_model
 from uph.params.sets import Params
 
 K_KP, K_KD, K_KI, K_ALPHA = range(N_COMMON, N_COMMON + 4)
@@ -84,7 +84,8 @@ def pid_gains(I_z: float, N_r: float, omega_n: float, zeta: float = 1.0,
     N_r : float
         Linear yaw damping [N m s/rad].
     omega_n : float
-        Natural frequency [rad/s].
+        Natural frequency [rad/s]; raised to N_r/(2 zeta I_z) (``triple``: N_r/(3 I_z)) where
+        the boat's own damping exceeds the target's, so that K_d stays >= 0.
     zeta : float
         Damping ratio.
     ki_rule : {"fossen", "triple"}
@@ -95,12 +96,19 @@ def pid_gains(I_z: float, N_r: float, omega_n: float, zeta: float = 1.0,
     >>> g = pid_gains(1.0, 0.5, 2.0)
     >>> (g.K_p, g.K_d, g.K_i)
     (4.0, 3.5, 0.8)
+    >>> pid_gains(1.0, 8.0, 2.0).omega_n  # damped more than the target: w_n = N_r/(2 zeta I_z)
+    4.0
     """
     if ki_rule == "fossen":
+        # A boat damped more than the target (N_r > 2 zeta w_n I_z) would need K_d < 0 to keep
+        # zeta; clamping K_d at 0 instead leaves a slow real pole near K_p/N_r. Raise w_n to
+        # the lowest value at which K_d >= 0 keeps the damping ratio (docs/model.md, pid).
+        omega_n = max(omega_n, N_r / (2.0 * zeta * I_z))
         K_p = I_z * omega_n**2
         return PIDGains(K_p, max(2.0 * zeta * omega_n * I_z - N_r, 0.0), K_p * omega_n / 10.0,
                         omega_n)
     if ki_rule == "triple":
+        omega_n = max(omega_n, N_r / (3.0 * I_z))
         return PIDGains(3.0 * I_z * omega_n**2, max(3.0 * I_z * omega_n - N_r, 0.0),
                         I_z * omega_n**3, omega_n)
     raise ParameterError(f"ki_rule = {ki_rule!r}: allowed 'fossen', 'triple'")
@@ -154,7 +162,8 @@ def make_pid(p: Params, *, kappa: float = DEFAULT_KAPPA, zeta: float = 1.0,
     Parameters
     ----------
     p : Params
-        Nominal parameters (I_z with added mass, N_r = D_66, x_delta, t_d, limits).
+        Nominal parameters (the first-order yaw model of
+        :func:`uph.model.nomoto.yaw_design_model`, t_d, limits).
     kappa : float
         w_n = kappa / t_d (default 0.5, the brief's value with the lead filter).
     zeta : float
@@ -171,7 +180,8 @@ def make_pid(p: Params, *, kappa: float = DEFAULT_KAPPA, zeta: float = 1.0,
     omega_n = bandwidth(p, kappa)
     positive("zeta", zeta)
     positive("alpha", alpha, 0.0, 1.0 + 1e-12)
-    g = pid_gains(effective_yaw_inertia(p), p.damping.D_66, omega_n, zeta, ki_rule)
+    yaw = yaw_design_model(p)
+    g = pid_gains(yaw.I_z, yaw.N, omega_n, zeta, ki_rule)
     constants = np.array([*common_constants(p, surge_pt), g.K_p, g.K_d, g.K_i, alpha])
     assert len(constants) == N_CONST
     return CompiledController("pid", pid_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,
