@@ -215,8 +215,10 @@ def test_porpoising_scenario_porpoises_and_tracks():
 
     sc = get_scenario("porpoising")
     base = uph.params.load("physical")
-    for p, porpoises in ((sc.params(base), True), (base, False)):
-        ds = uph.simulate("porpoising", "pptsmc-2nd", model=p, duration=40.0)
+    own_lcg = {"planing.lcg": base.planing.lcg}  # a user override comes after the scenario's
+    for p, over, porpoises in ((sc.params(base), None, True), (base, own_lcg, False)):
+        ds = uph.simulate("porpoising", "pptsmc-2nd", model="physical", duration=40.0,
+                          overrides=over)
         late = ds.time.values > 20
         pitch_p2p = np.ptp(ds.eta.values[late, 4]) / DEG
         err = np.abs(ds.heading_error.values[late]).max() / DEG

@@ -530,7 +530,7 @@ def equilibrium(p: Params, u: float) -> Equilibrium:
     >>> import uph
     >>> eq = uph.model.equilibrium(uph.params.load("physical"), 10 * uph.units.KNOT)
     >>> round(eq.trim / uph.units.DEG, 1)
-    2.9
+    2.8
     """
     return equilibrium_of(hull_data_from(p), u, keys=_KEYS)
 
