@@ -123,7 +123,17 @@ QUICK = Plan(20.0, (2.0, 20.0, 200.0), 0.3, 2, 1, 1, (1, 2))
 
 def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ
               ) -> tuple[int, float]:
-    """(steps, seconds) of one :func:`uph.sim.loop.run_loop` call; the setup is not timed."""
+    """(steps, seconds) of one :func:`uph.sim.loop.run_loop` call; the setup is not timed.
+
+    Parameters
+    ----------
+    controller : str or object
+        Controller id or object to run.
+    duration : float
+        Simulated time [s].
+    log_rate_hz : float
+        Logging rate [Hz].
+    """
     from uph.sim.loop import STATUS_OK, run_loop
     from uph.sim.simulate import _setup
 
@@ -143,6 +153,17 @@ class NoopController:
         return None
 
     def step(self, state: Any, measurement: Any, reference: Any) -> tuple[Any, Any, dict]:
+        """A constant (thrust, rudder) command.
+
+        Parameters
+        ----------
+        state : None
+            Unused.
+        measurement : Measurement
+            Unused.
+        reference : Reference
+            Unused.
+        """
         return (300.0, 0.0), state, {}
 
 
@@ -156,6 +177,23 @@ def autopilot_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np
     """The built-in autopilot as a kernel of :data:`uph.control.KERNEL_SIGNATURE`.
 
     ``c``: the ControllerConstants scalars, then the three schedule arrays of equal length.
+
+    Parameters
+    ----------
+    c : ndarray
+        Constants (the flattened ControllerConstants).
+    state : ndarray
+        Controller state (read only).
+    meas : ndarray (14,)
+        Measurement array.
+    ref : ndarray (6,)
+        Reference array.
+    cmd : ndarray (2,)
+        Command output.
+    new_state : ndarray
+        Next state (output).
+    diag : ndarray
+        Diagnostics (output).
     """
     n = (c.shape[0] - N_CC_SCALARS) // 3
     a = N_CC_SCALARS
@@ -169,7 +207,13 @@ def autopilot_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np
 
 
 def compiled_autopilot(controller: str) -> Any:
-    """A built-in autopilot as a :class:`uph.control.CompiledController` (same law)."""
+    """A built-in autopilot as a :class:`uph.control.CompiledController` (same law).
+
+    Parameters
+    ----------
+    controller : str
+        Built-in autopilot id.
+    """
     from uph.control import CompiledController
     from uph.control.registry import controller_constants
     from uph.params import load
@@ -185,7 +229,15 @@ def compiled_autopilot(controller: str) -> Any:
 
 
 def time_controller_loop(controller: Any, duration: float) -> tuple[int, float]:
-    """(steps, seconds) of the loop of one run with a controller object (setup excluded)."""
+    """(steps, seconds) of the loop of one run with a controller object (setup excluded).
+
+    Parameters
+    ----------
+    controller : object
+        Controller object (the protocol).
+    duration : float
+        Simulated time [s].
+    """
     from uph.sim.simulate import _run_python, _setup
 
     s = _setup(SCENARIO, controller, MODEL, DT_S, None, duration, LOG_RATE_HZ)
@@ -200,7 +252,15 @@ def time_controller_loop(controller: Any, duration: float) -> tuple[int, float]:
 
 
 def user_controllers(plan: Plan, builtin_steps_per_s: float) -> dict[str, Any]:
-    """Ticks/s of a no-op Python controller at 1 kHz; compiled/built-in steps/s ratio."""
+    """Ticks/s of a no-op Python controller at 1 kHz; compiled/built-in steps/s ratio.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    builtin_steps_per_s : float
+        Steps per second of the built-in reference run, measured in the same benchmark.
+    """
     ticks, py_s = _median_after_warmup(partial(time_controller_loop, NoopController(),
                                                plan.horizons_s[0]), plan.repetitions)
     steps, c_s = _median_after_warmup(partial(time_controller_loop,
@@ -214,7 +274,15 @@ def user_controllers(plan: Plan, builtin_steps_per_s: float) -> dict[str, Any]:
 
 
 def time_simulate(controller: str, duration: float) -> tuple[int, float]:
-    """(steps, seconds) of one whole :func:`uph.simulate` call (setup and Dataset included)."""
+    """(steps, seconds) of one whole :func:`uph.simulate` call (setup and Dataset included).
+
+    Parameters
+    ----------
+    controller : str
+        Controller id.
+    duration : float
+        Simulated time [s].
+    """
     import uph
 
     t0 = time.perf_counter()
@@ -342,7 +410,13 @@ def _progress(msg: str) -> None:
 
 
 def closed_loop(plan: Plan) -> dict[str, dict[str, float]]:
-    """Steps per second of one run per controller: the loop alone and ``uph.simulate``."""
+    """Steps per second of one run per controller: the loop alone and ``uph.simulate``.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     out = {}
     for c in CONTROLLERS:
         steps, loop_s = _median_after_warmup(partial(time_loop, c, plan.duration_s),
@@ -355,7 +429,15 @@ def closed_loop(plan: Plan) -> dict[str, dict[str, float]]:
 
 
 def plain_python(plan: Plan, jit_steps_per_s: float) -> dict[str, Any]:
-    """The same loop interpreted (``NUMBA_DISABLE_JIT=1``, subprocess) and the speed-up."""
+    """The same loop interpreted (``NUMBA_DISABLE_JIT=1``, subprocess) and the speed-up.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    jit_steps_per_s : float
+        Compiled steps per second, for the speed-up.
+    """
     res, _ = _run_child(_PYTHON_CODE, _child_env(NUMBA_DISABLE_JIT="1"),
                         repr(plan.python_duration_s), str(plan.process_repetitions))
     loop_s = statistics.median(res["loop_s"])
@@ -366,7 +448,13 @@ def plain_python(plan: Plan, jit_steps_per_s: float) -> dict[str, Any]:
 
 
 def first_call_and_memory(plan: Plan) -> tuple[dict[str, float], dict[str, Any]]:
-    """First-call times with an empty and a warm numba cache; then the memory child."""
+    """First-call times with an empty and a warm numba cache; then the memory child.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     cold, cold_wall, warm, warm_wall, imports = [], [], [], [], []
     with tempfile.TemporaryDirectory(prefix="uph-bench-cache-") as root:
         for i in range(plan.cold_repetitions):
@@ -401,7 +489,13 @@ def first_call_and_memory(plan: Plan) -> tuple[dict[str, float], dict[str, Any]]
 
 
 def horizons(plan: Plan) -> list[dict[str, float]]:
-    """Cost of one run at each horizon: it should grow linearly with simulated time."""
+    """Cost of one run at each horizon: it should grow linearly with simulated time.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     out = []
     for T in plan.horizons_s:
         steps, loop_s = _median_after_warmup(partial(time_loop, REFERENCE_CONTROLLER, T),
@@ -422,6 +516,11 @@ def parallel(plan: Plan) -> tuple[dict[str, Any], list[dict[str, float]]]:
 
     Every repetition measures each case once (1 worker, all workers, each batch size), so a
     passing slowdown of the machine falls on one sample of each case, not on all of one.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
     """
     n = os.cpu_count() or 1
     runs = 4 * n
@@ -455,7 +554,13 @@ def parallel(plan: Plan) -> tuple[dict[str, Any], list[dict[str, float]]]:
 
 def reproduce_times(quick: bool) -> dict[str, float | None]:
     """Wall time of the main job, `uph reproduce`, in a fresh process: first with an empty
-    numba cache, then with the cache that run filled (skipped with ``quick``)."""
+    numba cache, then with the cache that run filled (skipped with ``quick``).
+
+    Parameters
+    ----------
+    quick : bool
+        Skip (null results) with --quick.
+    """
     if quick:
         return {"cold_s": None, "warm_s": None}
     out: dict[str, float | None] = {}
@@ -479,7 +584,13 @@ GYM_RATE_HZ = 50.0
 
 def time_gym_episode(duration: float) -> tuple[int, float]:
     """(env steps, seconds) of one episode of ``duration`` s of :data:`GYM_ENV`, constant
-    action."""
+    action.
+
+    Parameters
+    ----------
+    duration : float
+        Episode length [s].
+    """
     import gymnasium
     import numpy as np
 
@@ -500,7 +611,13 @@ def time_gym_episode(duration: float) -> tuple[int, float]:
 
 def gym_env(plan: Plan) -> dict[str, Any] | None:
     """Environment steps per second over episodes of ``plan.duration_s`` (``None`` when
-    Gymnasium is not installed)."""
+    Gymnasium is not installed).
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     try:
         import gymnasium  # noqa: F401
     except ImportError:
@@ -518,7 +635,13 @@ def _spread(values: list[float]) -> float:
 
 
 def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
-    """Each target of :data:`TARGETS` with its measured value and whether it is met."""
+    """Each target of :data:`TARGETS` with its measured value and whether it is met.
+
+    Parameters
+    ----------
+    r : dict
+        Benchmark results (the JSON document).
+    """
     measured: dict[str, float | None] = {
         "loop_steps_per_s": r["closed_loop"][REFERENCE_CONTROLLER]["steps_per_s"],
         "speedup_vs_python": r["plain_python"]["speedup"],
@@ -545,7 +668,13 @@ def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def run(quick: bool = False) -> dict[str, Any]:
-    """Run every measurement; the dictionary ``uph bench --json`` prints."""
+    """Run every measurement; the dictionary ``uph bench --json`` prints.
+
+    Parameters
+    ----------
+    quick : bool
+        Short horizons (smoke test).
+    """
     import numba
     import numpy as np
 
@@ -596,7 +725,13 @@ def _n(x: float) -> str:
 
 
 def format_table(r: dict[str, Any]) -> str:
-    """The human-readable report of :func:`run`'s results."""
+    """The human-readable report of :func:`run`'s results.
+
+    Parameters
+    ----------
+    r : dict
+        Benchmark results (the JSON document).
+    """
     m, s = r["machine"], r["setup"]
     load = m["load_average_1min"]
     lines = [
@@ -668,14 +803,28 @@ def format_table(r: dict[str, Any]) -> str:
 
 
 def cli_main(json_output: bool = False, quick: bool = False) -> int:
-    """``uph bench [--json] [--quick]``: print the results; 1 if a full run misses a target."""
+    """``uph bench [--json] [--quick]``: print the results; 1 if a full run misses a target.
+
+    Parameters
+    ----------
+    json_output : bool
+        Print the results as JSON.
+    quick : bool
+        Short horizons (smoke test); never fails on a target.
+    """
     r = run(quick=quick)
     print(json.dumps(r, indent=2) if json_output else format_table(r))
     return 0 if quick or r["all_targets_met"] else 1
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``benchmarks/run_benchmarks.py`` (the same as ``uph bench``)."""
+    """Entry point of ``benchmarks/run_benchmarks.py`` (the same as ``uph bench``).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments (sys.argv if None).
+    """
     import argparse
 
     parser = argparse.ArgumentParser(prog="run_benchmarks.py", description=__doc__.split("\n")[0])

@@ -29,7 +29,15 @@ OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy"}
 
 def kernel(func: F | None = None, **options: Any) -> Any:
     """Compile ``func`` with :data:`OPTIONS` (plus ``options``): ``@kernel`` or
-    ``@kernel(nogil=True)``."""
+    ``@kernel(nogil=True)``.
+
+    Parameters
+    ----------
+    func : callable, optional
+        The function to compile (omitted when used as ``@kernel(...)``).
+    options : dict
+        Further numba options (e.g. ``nogil=True``).
+    """
     if func is None:
         return lambda f: njit(**OPTIONS, **options)(f)
     return njit(**OPTIONS, **options)(func)

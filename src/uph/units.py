@@ -19,22 +19,46 @@ G = 9.81
 
 
 def kn_to_ms(x):  # type: ignore[no-untyped-def]
-    """Convert knots to m/s (scalars or arrays)."""
+    """Convert knots to m/s (scalars or arrays).
+
+    Parameters
+    ----------
+    x : float or ndarray
+        Value(s) to convert.
+    """
     return x * KNOT
 
 
 def ms_to_kn(x):  # type: ignore[no-untyped-def]
-    """Convert m/s to knots (scalars or arrays)."""
+    """Convert m/s to knots (scalars or arrays).
+
+    Parameters
+    ----------
+    x : float or ndarray
+        Value(s) to convert.
+    """
     return x / KNOT
 
 
 def deg_to_rad(x):  # type: ignore[no-untyped-def]
-    """Convert degrees to radians (scalars or arrays)."""
+    """Convert degrees to radians (scalars or arrays).
+
+    Parameters
+    ----------
+    x : float or ndarray
+        Value(s) to convert.
+    """
     return x * DEG
 
 
 def rad_to_deg(x):  # type: ignore[no-untyped-def]
-    """Convert radians to degrees (scalars or arrays)."""
+    """Convert radians to degrees (scalars or arrays).
+
+    Parameters
+    ----------
+    x : float or ndarray
+        Value(s) to convert.
+    """
     return x / DEG
 
 

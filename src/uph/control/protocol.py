@@ -245,7 +245,17 @@ class ControllerProtocol(Protocol):
 
     def step(self, state: Any, measurement: Measurement, reference: Reference
              ) -> tuple[Any, Any, dict[str, float]]:
-        """One tick: (command, new state, diagnostics)."""
+        """One tick: (command, new state, diagnostics).
+
+        Parameters
+        ----------
+        state : object
+            State returned by the previous tick (not modified).
+        measurement : Measurement
+            What the sensors report.
+        reference : Reference
+            Commanded speed and heading with derivatives.
+        """
 
 
 def _kernel_signature() -> Any:

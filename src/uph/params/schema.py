@@ -44,11 +44,25 @@ class Spec:
     default: float | None = None
 
     def is_plausible(self, x: float) -> bool:
-        """Whether the SI value ``x`` lies in the plausible range (True where none is set)."""
+        """Whether the SI value ``x`` lies in the plausible range (True where none is set).
+
+        Parameters
+        ----------
+        x : float
+            SI value.
+        """
         return self.plausible is None or self.plausible[0] <= x <= self.plausible[1]
 
     def plausible_text(self, unit: str, factor: float) -> str:
-        """The plausible range written in the file's unit (empty where none is set)."""
+        """The plausible range written in the file's unit (empty where none is set).
+
+        Parameters
+        ----------
+        unit : str
+            The unit to write the range in.
+        factor : float
+            SI value of one ``unit``.
+        """
         if self.plausible is None:
             return ""
         u = f" {unit}" if unit not in ("", "1", "-") else ""
@@ -56,11 +70,23 @@ class Spec:
         return f"[{lo:.6g}, {hi:.6g}]{u}"
 
     def accepts_unit(self, unit: str) -> bool:
-        """Whether a file may give this value in ``unit``."""
+        """Whether a file may give this value in ``unit``.
+
+        Parameters
+        ----------
+        unit : str
+            Unit named in a file.
+        """
         return unit == self.si or unit in _ALTERNATIVE_UNITS.get(self.si, ())
 
     def contains(self, x: float) -> bool:
-        """Whether the SI value ``x`` lies in the allowed range."""
+        """Whether the SI value ``x`` lies in the allowed range.
+
+        Parameters
+        ----------
+        x : float
+            SI value.
+        """
         if not math.isfinite(x):
             return False
         lo_ok = x > self.lo if self.lo_open else x >= self.lo
@@ -68,7 +94,15 @@ class Spec:
         return lo_ok and hi_ok
 
     def range_text(self, unit: str, factor: float) -> str:
-        """The allowed range, written in the file's unit."""
+        """The allowed range, written in the file's unit.
+
+        Parameters
+        ----------
+        unit : str
+            The unit to write the range in.
+        factor : float
+            SI value of one ``unit``.
+        """
         lo = "-inf" if self.lo == -math.inf else f"{self.lo / factor:.6g}"
         hi = "inf" if self.hi == math.inf else f"{self.hi / factor:.6g}"
         left = "(" if self.lo_open or self.lo == -math.inf else "["

@@ -275,12 +275,25 @@ class Params:
     entries: dict[str, Entry] = field(default_factory=dict, compare=False, repr=False)
 
     def get(self, key: str) -> float | str:
-        """Value of a dotted key such as ``"rudder.t_d"`` in SI units."""
+        """Value of a dotted key such as ``"rudder.t_d"`` in SI units.
+
+        Parameters
+        ----------
+        key : str
+            Dotted key, e.g. ``"rudder.t_d"``.
+        """
         section, _, name = key.partition(".")
         return getattr(getattr(self, section), name)  # type: ignore[no-any-return]
 
     def replace(self, overrides: dict[str, float | str]) -> Params:
-        """A new validated set with ``overrides`` (dotted keys, values in the files' units)."""
+        """A new validated set with ``overrides`` (dotted keys, values in the files' units).
+
+        Parameters
+        ----------
+        overrides : dict
+            Dotted keys to values in the files' units (``design.`` keys are not boat
+            keys: see :func:`uph.params.boat_and_design`).
+        """
         return apply_overrides(self, overrides)
 
     def to_dict(self) -> dict[str, dict[str, float | str]]:
@@ -311,6 +324,13 @@ def apply_overrides(params: Params, overrides: dict[str, Any]) -> Params:
     A value inside the allowed range but outside the key's plausible one is accepted with
     one warning line on stderr (:func:`warn_implausible`). Keys under ``design.`` are not
     keys of one parameter set: :func:`uph.params.boat_and_design` splits them off.
+
+    Parameters
+    ----------
+    params : Params
+        The set to start from.
+    overrides : dict
+        Dotted keys to values in the files' units.
     """
     entries = dict(params.entries)
     for key, value in overrides.items():
@@ -408,7 +428,15 @@ def _coerce(key: str, value: Any) -> float | str:
 
 
 def build_params(name: str, entries: dict[str, Entry]) -> Params:
-    """A validated :class:`Params` from every key's :class:`Entry` (values in their units)."""
+    """A validated :class:`Params` from every key's :class:`Entry` (values in their units).
+
+    Parameters
+    ----------
+    name : str
+        Name of the set.
+    entries : dict
+        Dotted key to :class:`Entry` (value in its unit, with its source), every key present.
+    """
     sections: dict[str, Any] = {}
     for section, cls in SECTIONS.items():
         kwargs: dict[str, Any] = {}
