@@ -190,12 +190,12 @@ def test_standalone_controller_reproduces_the_simulator_commands():
 
 def test_gamma_rule_theory_and_table():
     theory = controller_constants("pptsmc-2nd", P.replace({"controller.gamma_rule": "theory"}))
-    assert theory.gamma_u == pytest.approx(0.6)
-    assert theory.gamma_r == pytest.approx(0.9)
+    assert theory.gains.gamma_u == pytest.approx(0.6)
+    assert theory.gains.gamma_r == pytest.approx(0.9)
     table = controller_constants("pptsmc-2nd", P.replace({"controller.gamma_rule": "table"}))
-    assert (table.gamma_u, table.gamma_r) == (0.5, 0.5)
+    assert (table.gains.gamma_u, table.gains.gamma_r) == (0.5, 0.5)
     default = controller_constants("pptsmc-2nd", P)
-    assert (default.gamma_u, default.gamma_r) == (0.5, 0.5)
+    assert (default.gains.gamma_u, default.gains.gamma_r) == (0.5, 0.5)
 
 
 def test_gamma_rule_invalid():
@@ -253,9 +253,9 @@ def test_prescribed_sign_reading_switches_the_term():
     from uph.control.heading import prescribed_term, printed_prescribed_term
 
     p = uph.params.load("paper")
-    assert controller_constants("pptsmc-2nd", p).prescribed_printed == 0.0
+    assert controller_constants("pptsmc-2nd", p).structure.prescribed_printed == 0
     q = p.replace({"controller.prescribed_sign": "printed"})
-    assert controller_constants("pptsmc-2nd", q).prescribed_printed == 1.0
+    assert controller_constants("pptsmc-2nd", q).structure.prescribed_printed == 1
     g = p.controller
     for sigma, e in ((0.3, 0.1), (-0.3, 0.1), (0.3, -0.1), (-0.3, -0.1)):
         proof, _, lam = prescribed_term(sigma, e, 5.0, g.c_r4, g.rho_0, g.rho_ss, g.a_r,
@@ -319,19 +319,46 @@ def test_alpha_1_follows_alpha_2_by_eq_48():
     assert q.entries["controller.alpha_1"].source.startswith("eq (48)")
 
 
-def test_compiled_constants_copy_every_gain_of_the_schema():
-    """ControllerConstants is still a hand-kept copy of ControllerGains (issue 9 proposes
-    generating it); until then every numeric gain must reach the compiled constants with its
-    value (the effective gamma for gamma_u, gamma_r)."""
+def test_compiled_gains_are_the_schema_gains():
+    """autopilot.Gains is written out for mypy; it must list exactly the numeric gains of
+    ControllerGains, in order, and every one must reach the compiled constants with its value
+    (the effective gamma for gamma_u, gamma_r)."""
     import dataclasses
 
     from uph.params.sets import ControllerGains
 
-    g = P.replace({"controller.gamma_rule": "theory"}).controller
-    cc = controller_constants("pptsmc-2nd", P.replace({"controller.gamma_rule": "theory"}))
-    effective = {"gamma_u": g.gamma_u_eff, "gamma_r": g.gamma_r_eff}
     numeric = [f.name for f in dataclasses.fields(ControllerGains)
-               if isinstance(getattr(g, f.name), float) and f.name != "rate_hz"]
-    assert len(numeric) == 28
+               if f.type in (float, "float") and f.name != "rate_hz"]
+    assert autopilot.Gains._fields == tuple(numeric) == autopilot.gain_names()
+    q = P.replace({"controller.gamma_rule": "theory"})
+    g = q.controller
+    cc = controller_constants("pptsmc-2nd", q)
+    effective = {"gamma_u": g.gamma_u_eff, "gamma_r": g.gamma_r_eff}
+    assert g.gamma_u_eff != g.gamma_u  # the theory rule really changes them
     for name in numeric:
-        assert getattr(cc, name) == effective.get(name, getattr(g, name)), name
+        assert getattr(cc.gains, name) == effective.get(name, getattr(g, name)), name
+
+
+def test_law_ids_and_flags_are_integers():
+    """Integer law ids and 0/1 flags (no float flags compared with 0.5)."""
+    laws = {cid: controller_constants(cid, P).structure for cid in CONTROLLERS}
+    for s in laws.values():
+        assert all(type(v) is int for v in s) and s.law in autopilot.LAWS
+        assert {s.surge_pt, s.heading_pt, s.heading_pr, s.prescribed_printed} <= {0, 1}
+    assert laws["open-loop"].law == autopilot.LAW_OPEN_LOOP
+    assert laws["tsmc-1st"].law == autopilot.LAW_TSMC_1ST
+    assert {laws[c].law for c in ("tsmc-2nd", "ptsmc-2nd", "pptsmc-2nd")} == {
+        autopilot.LAW_SECOND_ORDER}
+    assert (laws["pptsmc-2nd"].heading_pr, laws["ptsmc-2nd"].heading_pr) == (1, 0)
+
+
+@pytest.mark.parametrize("cid", ["pptsmc-2nd", "open-loop"])
+def test_flat_constants_round_trip(cid):
+    """to_array/from_array (the bench's compiled copy of a built-in) lose nothing."""
+    times, thrust, rudder = np.array([0.0, 5.0]), np.array([300.0, 400.0]), np.array([0.0, 0.1])
+    cc = controller_constants(cid, P, (times, thrust, rudder))
+    back = autopilot.from_array(autopilot.to_array(cc))
+    assert back.structure == cc.structure and back.gains == cc.gains
+    assert back.model == cc.model
+    for a, b in zip(back[3:], cc[3:], strict=True):
+        np.testing.assert_array_equal(a, b)

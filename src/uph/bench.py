@@ -47,7 +47,6 @@ from typing import Any
 import numpy as np
 
 from uph.control import autopilot
-from uph.control.autopilot import ControllerConstants
 from uph.errors import UphError
 from uph.jit import kernel
 
@@ -146,41 +145,37 @@ class NoopController:
         return (300.0, 0.0), state, {}
 
 
-N_CC_SCALARS = 46
-"""Scalar fields of :class:`uph.control.autopilot.ControllerConstants` (then 3 arrays)."""
-
-
 @kernel
 def autopilot_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
                      cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
     """The built-in autopilot as a kernel of :data:`uph.control.KERNEL_SIGNATURE`.
 
-    ``c``: the ControllerConstants scalars, then the three schedule arrays of equal length.
+    Parameters
+    ----------
+    c : ndarray
+        The built-in's constants flattened by :func:`uph.control.autopilot.to_array` (the
+        layout is derived from the constants' types, so it cannot drift from them).
+    state, meas, ref, cmd, new_state, diag : ndarray
+        As in :func:`uph.control.autopilot.step`.
     """
-    n = (c.shape[0] - N_CC_SCALARS) // 3
-    a = N_CC_SCALARS
-    cc = ControllerConstants(
-        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11], c[12],
-        c[13], c[14], c[15], c[16], c[17], c[18], c[19], c[20], c[21], c[22], c[23],
-        c[24], c[25], c[26], c[27], c[28], c[29], c[30], c[31], c[32], c[33], c[34],
-        c[35], c[36], c[37], c[38], c[39], c[40], c[41], c[42], c[43], c[44], c[45],
-        c[a:a + n], c[a + n:a + 2 * n], c[a + 2 * n:a + 3 * n])
-    autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
+    autopilot.step(autopilot.from_array(c), state, meas, ref, cmd, new_state, diag)
 
 
 def compiled_autopilot(controller: str) -> Any:
-    """A built-in autopilot as a :class:`uph.control.CompiledController` (same law)."""
+    """A built-in autopilot as a :class:`uph.control.CompiledController` (same law).
+
+    Parameters
+    ----------
+    controller : str
+        A built-in id (:data:`uph.control.BUILTIN_SPECS`).
+    """
     from uph.control import CompiledController
     from uph.control.registry import controller_constants
     from uph.params import load
     from uph.scenarios import get_scenario
 
-    fields = ControllerConstants._fields
-    if len(fields) != N_CC_SCALARS + 3:  # pragma: no cover - keeps the kernel honest
-        raise UphError("ControllerConstants changed: update uph.bench.autopilot_kernel")
     cc = controller_constants(controller, load(MODEL), get_scenario(SCENARIO).schedule_arrays())
-    flat = np.concatenate([np.array(cc[:N_CC_SCALARS], dtype=float), *cc[N_CC_SCALARS:]])
-    return CompiledController(f"{controller}-compiled", autopilot_kernel, flat,
+    return CompiledController(f"{controller}-compiled", autopilot_kernel, autopilot.to_array(cc),
                               np.zeros(autopilot.N_STATE), autopilot.DIAG_NAMES)
 
 

@@ -17,9 +17,11 @@ Array layouts (float64):
 
 from __future__ import annotations
 
-from typing import NamedTuple
+import dataclasses
+from typing import Any, NamedTuple
 
 import numpy as np
+from numba.np.unsafe.ndarray import to_fixed_tuple as _to_fixed_tuple
 
 from uph.control.heading import (
     first_order_acceleration,
@@ -36,6 +38,8 @@ from uph.control.surge import surge_coupling, surge_integrand, surge_law
 from uph.control.terms import funnel, wrap_angle
 from uph.jit import kernel
 from uph.model.kinematics import heading_rate
+from uph.model.plant import total_mass_matrix
+from uph.params.sets import ControllerGains, Params
 
 N_MEAS = 14
 N_REF = 6
@@ -57,15 +61,34 @@ N_DIAG = len(DIAG_NAMES)
  D_UREQ, D_URROB, D_URPT, D_URPR, D_PU) = range(N_DIAG)
 
 
-class ControllerConstants(NamedTuple):
-    """Flattened controller data: structure flags, gains (SI), the controller's plant model."""
+LAW_OPEN_LOOP = 0
+"""Law id: the scripted thrust and rudder schedule (straight runs, turning circles)."""
+LAW_TSMC_1ST = 1
+"""Law id: surge law + first-order terminal heading surface (E-F10)."""
+LAW_SECOND_ORDER = 2
+"""Law id: surge law + the second-order heading law (50)/(60), terms switched by flags."""
+LAWS = (LAW_OPEN_LOOP, LAW_TSMC_1ST, LAW_SECOND_ORDER)
 
-    open_loop: float
-    surge_pt: float
-    heading_order: float
-    heading_pt: float
-    heading_pr: float
-    prescribed_printed: float
+
+class Structure(NamedTuple):
+    """Which law and which of its terms a controller id runs (integers; flags are 0 or 1)."""
+
+    law: int
+    surge_pt: int
+    heading_pt: int
+    heading_pr: int
+    prescribed_printed: int
+
+
+class Gains(NamedTuple):
+    """The numeric gains of :class:`uph.params.sets.ControllerGains` (SI), same names.
+
+    Written out, so that mypy checks every ``gains.x`` the laws read; :func:`gain_names`
+    derives the list from the parameter schema and the import-time check below (and
+    tests/test_controllers.py) fails if the two ever differ. ``gamma_u`` and ``gamma_r`` hold
+    the effective values of ``controller.gamma_rule``.
+    """
+
     c_u1: float
     c_u2: float
     c_u3: float
@@ -94,6 +117,11 @@ class ControllerConstants(NamedTuple):
     zeta_max: float
     P_min: float
     eps0: float
+
+
+class DesignModel(NamedTuple):
+    """The controller's model of the boat (SI), from the nominal parameters it is built from."""
+
     mass: float
     I_x: float
     I_y: float
@@ -106,9 +134,111 @@ class ControllerConstants(NamedTuple):
     delta_max: float
     thrust_min: float
     thrust_max: float
+
+
+class ControllerConstants(NamedTuple):
+    """Compiled controller data: structure, gains, the controller's boat model, schedule."""
+
+    structure: Structure
+    gains: Gains
+    model: DesignModel
     schedule_t: np.ndarray
     schedule_thrust: np.ndarray
     schedule_rudder: np.ndarray
+
+
+NOT_GAINS = ("rate_hz",)
+"""Numeric fields of ControllerGains that are not law gains (the loop's tick rate)."""
+EFFECTIVE = {"gamma_u": "gamma_u_eff", "gamma_r": "gamma_r_eff"}
+"""Gains whose compiled value is a ControllerGains property (the gamma rule applied)."""
+
+
+def gain_names() -> tuple[str, ...]:
+    """The numeric fields of :class:`ControllerGains` the laws read, in schema order."""
+    return tuple(f.name for f in dataclasses.fields(ControllerGains)
+                 if f.type in (float, "float") and f.name not in NOT_GAINS)
+
+
+if Gains._fields != gain_names():  # pragma: no cover - a programming error
+    raise AssertionError("autopilot.Gains and params.sets.ControllerGains disagree: "
+                         f"{set(Gains._fields) ^ set(gain_names())}")
+
+
+def build_constants(structure: Structure, p: Params,
+                    schedule: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                    ) -> ControllerConstants:
+    """The compiled constants of a built-in law from the nominal parameter set ``p``.
+
+    The controller's mass and yaw inertia are the plant's effective ones,
+    1/[M^-1]_11 and 1/[M^-1]_66 with added mass (E-A3: they must match the plant).
+
+    Parameters
+    ----------
+    structure : Structure
+        Law id and term flags (``prescribed_printed`` is taken from
+        ``controller.prescribed_sign`` of ``p``).
+    p : Params
+        The nominal parameters the controller is designed from.
+    schedule : (times, thrust, rudder), optional
+        Piecewise-constant commands for :data:`LAW_OPEN_LOOP` [s, N, rad].
+    """
+    g = p.controller
+    gains = Gains(**{n: float(getattr(g, EFFECTIVE.get(n, n))) for n in Gains._fields})
+    M_inv = np.linalg.inv(total_mass_matrix(p))
+    model = DesignModel(
+        mass=1.0 / M_inv[0, 0], I_x=p.hull.I_x, I_y=p.hull.I_y, I_z=1.0 / M_inv[5, 5],
+        x_g=p.hull.x_g, y_g=p.hull.y_g, z_g=p.hull.z_g,
+        x_delta=p.rudder.x_delta, t_d=p.rudder.t_d, delta_max=p.rudder.delta_max,
+        thrust_min=p.thrust.min, thrust_max=p.thrust.max,
+    )
+    if schedule is None:
+        schedule = (np.zeros(1), np.zeros(1), np.zeros(1))
+    times, thrust, rudder = (np.ascontiguousarray(a, dtype=float) for a in schedule)
+    structure = structure._replace(prescribed_printed=int(g.prescribed_sign == "printed"))
+    return ControllerConstants(Structure(*map(int, structure)), gains, model, times, thrust,
+                               rudder)
+
+
+to_fixed_tuple: Any = _to_fixed_tuple
+"""numba's array -> fixed-length tuple (an intrinsic whose stub mypy misreads; compiled only)."""
+
+N_STRUCTURE = len(Structure._fields)
+N_GAINS = len(Gains._fields)
+N_MODEL = len(DesignModel._fields)
+N_HEAD = N_STRUCTURE + N_GAINS + N_MODEL
+"""Scalars at the head of :func:`to_array`'s layout (then the three schedule arrays)."""
+
+
+def to_array(cc: ControllerConstants) -> np.ndarray:
+    """``cc`` as one float64 array: structure, gains, model, then the three schedules.
+
+    Parameters
+    ----------
+    cc : ControllerConstants
+        Constants whose three schedule arrays have equal length.
+    """
+    return np.concatenate([np.array(cc.structure, dtype=float), np.array(cc.gains, dtype=float),
+                           np.array(cc.model, dtype=float), cc.schedule_t, cc.schedule_thrust,
+                           cc.schedule_rudder])
+
+
+@kernel
+def from_array(c: np.ndarray) -> ControllerConstants:
+    """The inverse of :func:`to_array` (compiled; the layout comes from the three types).
+
+    Parameters
+    ----------
+    c : ndarray
+        An array made by :func:`to_array`.
+    """
+    n = (c.shape[0] - N_HEAD) // 3
+    a = N_HEAD
+    flags = c[:N_STRUCTURE].astype(np.int64)
+    return ControllerConstants(
+        Structure(*to_fixed_tuple(flags, N_STRUCTURE)),
+        Gains(*to_fixed_tuple(c[N_STRUCTURE:N_STRUCTURE + N_GAINS], N_GAINS)),
+        DesignModel(*to_fixed_tuple(c[N_STRUCTURE + N_GAINS:N_HEAD], N_MODEL)),
+        c[a:a + n], c[a + n:a + 2 * n], c[a + 2 * n:a + 3 * n])
 
 
 @kernel
@@ -136,6 +266,7 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
     Parameters
     ----------
     cc : ControllerConstants
+        Built by :func:`build_constants`; ``cc.structure.law`` picks the law.
     state : ndarray (N_STATE,)
         State returned by the previous tick (or :func:`initial_state`); not modified.
     meas : ndarray (N_MEAS,)
@@ -158,6 +289,7 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
     integral, psi_dot_prev = state[S_INTEGRAL], state[S_PSI_DOT]
     t_prev, started = state[S_TIME], state[S_STARTED] > 0.5
     dt = t - t_prev if started else 0.0
+    st, g, m = cc.structure, cc.gains, cc.model
     k = _schedule_index(t, cc.schedule_t)
     scheduled_thrust, scheduled_rudder = cc.schedule_thrust[k], cc.schedule_rudder[k]
 
@@ -171,50 +303,51 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
     e = wrap_angle(psi_d - psi)
     de = psi_d_dot - psi_dot
     dde = psi_d_ddot - psi_ddot
-    rho = funnel(t, cc.rho_0, cc.rho_ss, cc.a_r)
+    rho = funnel(t, g.rho_0, g.rho_ss, g.a_r)
     lam = u_eq = u_rob = u_pt = u_req = u_rrob = u_rpt = u_rpr = 0.0
-    if cc.open_loop > 0.5:
+    if st.law == LAW_OPEN_LOOP:
         thrust = scheduled_thrust
         rudder = scheduled_rudder
         sigma_r = 0.0
         P_u = thrust
     else:
-        f_u = surge_coupling(v, w, p, q, r, cc.x_g, cc.y_g, cc.z_g)
-        u_eq, u_rob, u_pt = surge_law(sigma_u, e_u, u_d_dot, f_u, cc.c_u1, cc.c_u2, cc.c_u3,
-                                      cc.k_u1, cc.k_u2, cc.eps_u, cc.surge_pt, cc.p_u, cc.T_cu,
-                                      cc.gamma_u)
-        thrust = cc.mass * (u_eq + u_rob + u_pt)
+        f_u = surge_coupling(v, w, p, q, r, m.x_g, m.y_g, m.z_g)
+        u_eq, u_rob, u_pt = surge_law(sigma_u, e_u, u_d_dot, f_u, g.c_u1, g.c_u2, g.c_u3,
+                                      g.k_u1, g.k_u2, g.eps_u, float(st.surge_pt), g.p_u, g.T_cu,
+                                      g.gamma_u)
+        thrust = m.mass * (u_eq + u_rob + u_pt)
         # P_u of (39)/(50): the thrust the propeller will give over this tick (this tick's
         # command within its limits), floored because the law divides by it (E-F7b).
-        P_u = max(min(max(thrust, cc.thrust_min), cc.thrust_max), cc.P_min)
-        b = cc.x_delta * P_u / cc.I_z
-        if cc.heading_order < 1.5:
-            f_r = (cc.I_x - cc.I_y) / cc.I_z * p * q
-            sigma_r = first_order_surface(e, de, cc.k_r2, cc.alpha_2, cc.eps0)
-            u_req = first_order_acceleration(sigma_r, e, de, psi_d_ddot, f_r, cc.c_r1, cc.c_r2,
-                                             cc.c_r3, cc.k_r2, cc.alpha_2, cc.eps_r, cc.eps0)
+        P_u = max(min(max(thrust, m.thrust_min), m.thrust_max), g.P_min)
+        b = m.x_delta * P_u / m.I_z
+        if st.law == LAW_TSMC_1ST:
+            f_r = (m.I_x - m.I_y) / m.I_z * p * q
+            sigma_r = first_order_surface(e, de, g.k_r2, g.alpha_2, g.eps0)
+            u_req = first_order_acceleration(sigma_r, e, de, psi_d_ddot, f_r, g.c_r1, g.c_r2,
+                                             g.c_r3, g.k_r2, g.alpha_2, g.eps_r, g.eps0)
             rudder = u_req / b
         else:
-            sigma_r = second_order_surface(e, de, dde, cc.k_r1, cc.k_r2, cc.alpha_1, cc.alpha_2,
-                                           cc.eps0)
+            sigma_r = second_order_surface(e, de, dde, g.k_r1, g.k_r2, g.alpha_1, g.alpha_2,
+                                           g.eps0)
             u_req = second_order_equivalent(sigma_r, e, de, dde, psi_d_dddot,
-                                            lag_drift(delta, b, cc.t_d), cc.c_r1, cc.c_r2,
-                                            cc.k_r1, cc.k_r2, cc.alpha_1, cc.alpha_2, cc.eps0)
-            u_rrob = robust_term(sigma_r, cc.c_r3, cc.eps_r)
-            u_rpt = cc.heading_pt * heading_predefined_term(sigma_r, cc.p_r, cc.T_cr, cc.gamma_r)
-            if cc.heading_pr > 0.5:
-                u_rpr, rho, lam = prescribed_term(sigma_r, e, t, cc.c_r4, cc.rho_0, cc.rho_ss,
-                                                  cc.a_r, cc.kappa_r, cc.zeta_max)
-                if cc.prescribed_printed > 0.5:
-                    u_rpr = printed_prescribed_term(sigma_r, lam, cc.c_r4)
-            rudder = cc.t_d / b * (u_req + u_rrob + u_rpt + u_rpr)
-        rudder = min(max(rudder, -cc.delta_max), cc.delta_max)  # E-F7c
+                                            lag_drift(delta, b, m.t_d), g.c_r1, g.c_r2,
+                                            g.k_r1, g.k_r2, g.alpha_1, g.alpha_2, g.eps0)
+            u_rrob = robust_term(sigma_r, g.c_r3, g.eps_r)
+            u_rpt = float(st.heading_pt) * heading_predefined_term(sigma_r, g.p_r, g.T_cr,
+                                                                    g.gamma_r)
+            if st.heading_pr:
+                u_rpr, rho, lam = prescribed_term(sigma_r, e, t, g.c_r4, g.rho_0, g.rho_ss,
+                                                  g.a_r, g.kappa_r, g.zeta_max)
+                if st.prescribed_printed:
+                    u_rpr = printed_prescribed_term(sigma_r, lam, g.c_r4)
+            rudder = m.t_d / b * (u_req + u_rrob + u_rpt + u_rpr)
+        rudder = min(max(rudder, -m.delta_max), m.delta_max)  # E-F7c
 
     cmd[0] = thrust
     cmd[1] = rudder
-    new_state[S_INTEGRAL] = integral + dt * surge_integrand(e_u, cc.k_u1, cc.k_u2)
+    new_state[S_INTEGRAL] = integral + dt * surge_integrand(e_u, g.k_u1, g.k_u2)
     new_state[S_PSI_DOT] = psi_dot
-    new_state[S_THRUST] = min(max(thrust, cc.thrust_min), cc.thrust_max)
+    new_state[S_THRUST] = min(max(thrust, m.thrust_min), m.thrust_max)
     new_state[S_TIME] = t
     new_state[S_STARTED] = 1.0
 

@@ -20,38 +20,69 @@ from uph.control.protocol import (
     limit_command,
 )
 from uph.errors import ParameterError, did_you_mean
-from uph.model.plant import total_mass_matrix
 from uph.params.sets import Params
 
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """Which terms a controller id switches on."""
+    """A built-in autopilot id: its law and terms, and what the compiled loop needs of it.
+
+    Parameters
+    ----------
+    id : str
+    paper_name : str
+    structure : autopilot.Structure
+        Law id (``autopilot.LAW_*``) and term flags.
+    description : str
+        One line for ``uph list``.
+    """
 
     id: str
     paper_name: str
-    surge_pt: bool
-    heading_order: int
-    heading_pt: bool
-    heading_pr: bool
+    structure: autopilot.Structure
     description: str
+    step: Callable[..., None] = field(default=autopilot.step, repr=False)
+    """The compiled step the loop calls with :meth:`constants`."""
+    diag_names: tuple[str, ...] = autopilot.DIAG_NAMES
 
+    def constants(self, p: Params,
+                  schedule: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                  ) -> ControllerConstants:
+        """The compiled constants of this id from the nominal parameters ``p``.
+
+        Parameters
+        ----------
+        p : Params
+        schedule : (times, thrust, rudder), optional
+            Piecewise-constant commands for ``open-loop`` [s, N, rad].
+        """
+        return autopilot.build_constants(self.structure, p, schedule)
+
+
+def _spec(controller_id: str, paper_name: str, law: int, surge_pt: int, heading_pt: int,
+          heading_pr: int, description: str) -> ControllerSpec:
+    return ControllerSpec(controller_id, paper_name,
+                          autopilot.Structure(law, surge_pt, heading_pt, heading_pr, 0),
+                          description)
+
+
+_OPEN, _FIRST, _SECOND = autopilot.LAW_OPEN_LOOP, autopilot.LAW_TSMC_1ST, autopilot.LAW_SECOND_ORDER
 
 BUILTIN_SPECS: dict[str, ControllerSpec] = {
     s.id: s
     for s in (
-        ControllerSpec("tsmc-1st", "TSMC_1st", False, 1, False, False,
-                       "surge TSMC (38) + first-order terminal heading surface ignoring the "
-                       "rudder lag (E-F10; the paper never prints it)"),
-        ControllerSpec("tsmc-2nd", "TSMC_2nd", False, 2, False, False,
-                       "surge TSMC (38) + second-order heading TSMC (60)"),
-        ControllerSpec("ptsmc-2nd", "PTSMC_2nd", True, 2, True, False,
-                       "surge PTSMC (29) + second-order heading with predefined-time term (50)"),
-        ControllerSpec("pptsmc-2nd", "P&PTSMC_2nd", True, 2, True, True,
-                       "surge PTSMC (29) + heading (50) with the prescribed-performance term "
-                       "(61)-(62)"),
-        ControllerSpec("open-loop", "open loop", False, 0, False, False,
-                       "scripted thrust and rudder commands (straight runs, turning circles)"),
+        _spec("tsmc-1st", "TSMC_1st", _FIRST, 0, 0, 0,
+              "surge TSMC (38) + first-order terminal heading surface ignoring the "
+              "rudder lag (E-F10; the paper never prints it)"),
+        _spec("tsmc-2nd", "TSMC_2nd", _SECOND, 0, 0, 0,
+              "surge TSMC (38) + second-order heading TSMC (60)"),
+        _spec("ptsmc-2nd", "PTSMC_2nd", _SECOND, 1, 1, 0,
+              "surge PTSMC (29) + second-order heading with predefined-time term (50)"),
+        _spec("pptsmc-2nd", "P&PTSMC_2nd", _SECOND, 1, 1, 1,
+              "surge PTSMC (29) + heading (50) with the prescribed-performance term "
+              "(61)-(62)"),
+        _spec("open-loop", "open loop", _OPEN, 0, 0, 0,
+              "scripted thrust and rudder commands (straight runs, turning circles)"),
     )
 }
 """The built-in autopilots of :mod:`uph.control.autopilot` (the compiled fast path)."""
@@ -62,38 +93,18 @@ PAPER_CONTROLLERS = ("tsmc-1st", "tsmc-2nd", "ptsmc-2nd", "pptsmc-2nd")
 def controller_constants(controller_id: str, p: Params,
                          schedule: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                          ) -> ControllerConstants:
-    """Flatten gains and the controller's model of the boat into compiled constants.
+    """The compiled constants of built-in ``controller_id`` (:func:`autopilot.build_constants`).
 
-    The controller's mass and yaw inertia are the plant's effective ones,
-    1/[M^-1]_11 and 1/[M^-1]_66 with added mass (E-A3: they must match the plant).
+    Parameters
+    ----------
+    controller_id : str
+        A key of :data:`BUILTIN_SPECS`.
+    p : Params
+        The nominal parameters the controller is designed from.
+    schedule : (times, thrust, rudder), optional
+        Piecewise-constant commands for ``open-loop`` [s, N, rad].
     """
-    spec = get_spec(controller_id)
-    g = p.controller
-    M_inv = np.linalg.inv(total_mass_matrix(p))
-    if schedule is None:
-        schedule = (np.zeros(1), np.zeros(1), np.zeros(1))
-    times, thrust, rudder = (np.ascontiguousarray(a, dtype=float) for a in schedule)
-    return ControllerConstants(
-        open_loop=1.0 if spec.heading_order == 0 else 0.0,
-        surge_pt=float(spec.surge_pt),
-        heading_order=float(spec.heading_order),
-        heading_pt=float(spec.heading_pt),
-        heading_pr=float(spec.heading_pr),
-        prescribed_printed=1.0 if g.prescribed_sign == "printed" else 0.0,
-        c_u1=g.c_u1, c_u2=g.c_u2, c_u3=g.c_u3, k_u1=g.k_u1, k_u2=g.k_u2, eps_u=g.eps_u,
-        T_cu=g.T_cu, p_u=g.p_u, gamma_u=g.gamma_u_eff,
-        c_r1=g.c_r1, c_r2=g.c_r2, c_r3=g.c_r3, c_r4=g.c_r4, kappa_r=g.kappa_r,
-        k_r1=g.k_r1, k_r2=g.k_r2, eps_r=g.eps_r, alpha_1=g.alpha_1, alpha_2=g.alpha_2,
-        T_cr=g.T_cr, p_r=g.p_r, gamma_r=g.gamma_r_eff,
-        rho_0=g.rho_0, rho_ss=g.rho_ss, a_r=g.a_r, zeta_max=g.zeta_max, P_min=g.P_min,
-        eps0=g.eps0,
-        mass=1.0 / M_inv[0, 0],
-        I_x=p.hull.I_x, I_y=p.hull.I_y, I_z=1.0 / M_inv[5, 5],
-        x_g=p.hull.x_g, y_g=p.hull.y_g, z_g=p.hull.z_g,
-        x_delta=p.rudder.x_delta, t_d=p.rudder.t_d, delta_max=p.rudder.delta_max,
-        thrust_min=p.thrust.min, thrust_max=p.thrust.max,
-        schedule_t=times, schedule_thrust=thrust, schedule_rudder=rudder,
-    )
+    return get_spec(controller_id).constants(p, schedule)
 
 
 def get_spec(controller_id: str) -> ControllerSpec:
