@@ -253,7 +253,13 @@ def _schedule_index(t: float, times: np.ndarray) -> int:
 
 @kernel
 def initial_state(out: np.ndarray) -> None:
-    """Write the controller's starting state (integral zero, not started) into ``out``."""
+    """Write the controller's starting state (integral zero, not started) into ``out``.
+
+    Parameters
+    ----------
+    out : ndarray (N_STATE,)
+        Written with the starting state.
+    """
     for i in range(N_STATE):
         out[i] = 0.0
 

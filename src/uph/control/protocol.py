@@ -245,7 +245,17 @@ class ControllerProtocol(Protocol):
 
     def step(self, state: Any, measurement: Measurement, reference: Reference
              ) -> tuple[Any, Any, dict[str, float]]:
-        """One tick: (command, new state, diagnostics)."""
+        """One tick: (command, new state, diagnostics).
+
+        Parameters
+        ----------
+        state : any
+            The state returned by ``initial_state()`` or the previous tick (not modified).
+        measurement : Measurement
+            What the sensors report at t.
+        reference : Reference
+            The reference and its derivatives at t.
+        """
 
 
 def _kernel_signature() -> Any:

@@ -156,7 +156,17 @@ class Controller:
 
     def step(self, state: np.ndarray, measurement: Measurement | np.ndarray,
              reference: Reference | np.ndarray) -> tuple[Command, np.ndarray, dict[str, float]]:
-        """One tick. Returns (command, new state, diagnostics by name); ``state`` is unchanged."""
+        """One tick. Returns (command, new state, diagnostics by name); ``state`` is unchanged.
+
+        Parameters
+        ----------
+        state : ndarray (N_STATE,)
+            From :meth:`initial_state` or the previous tick.
+        measurement : Measurement or ndarray (N_MEAS,)
+            What the sensors report at t.
+        reference : Reference or ndarray (N_REF,)
+            The reference and its derivatives at t.
+        """
         meas = measurement.to_array() if isinstance(measurement, Measurement) else measurement
         ref = reference.to_array() if isinstance(reference, Reference) else reference
         cmd = np.zeros(autopilot.N_CMD)

@@ -10,7 +10,15 @@ from uph.jit import kernel
 
 @kernel
 def sig(x: float, a: float) -> float:
-    """sig^a(x) = |x|^a sign(x) (defined in the notes, E-E5; the paper never defines it)."""
+    """sig^a(x) = |x|^a sign(x) (defined in the notes, E-E5; the paper never defines it).
+
+    Parameters
+    ----------
+    x : float
+        Argument.
+    a : float
+        Exponent (>= 0).
+    """
     if x > 0.0:
         return x**a
     if x < 0.0:
@@ -25,6 +33,15 @@ def sig_reg(x: float, a: float, eps0: float) -> float:
     sig^a(x) for |x| >= eps0, and l1 x + l2 sig^2(x) inside, with
     l1 = (2 - a) eps0^(a-1) and l2 = (a - 1) eps0^(a-2), which match value and slope at
     |x| = eps0, so the slope stays finite at 0 (it is l1) instead of blowing up.
+
+    Parameters
+    ----------
+    x : float
+        Argument.
+    a : float
+        Exponent, 0 < a < 1.
+    eps0 : float
+        Half-width of the C1-regularised region of sig^a (E-F7a).
     """
     ax = abs(x)
     if ax >= eps0:
@@ -40,6 +57,15 @@ def sig_reg_prime(x: float, a: float, eps0: float) -> float:
 
     Replaces the singular factor a |e|^(a-1) of eqs (49) and (51) (where the paper also
     prints the exponent as 1 - a, E-F5).
+
+    Parameters
+    ----------
+    x : float
+        Argument.
+    a : float
+        Exponent, 0 < a < 1.
+    eps0 : float
+        Half-width of the C1-regularised region of sig^a (E-F7a).
     """
     ax = abs(x)
     if ax >= eps0:
@@ -51,7 +77,15 @@ def sig_reg_prime(x: float, a: float, eps0: float) -> float:
 
 @kernel
 def boundary_layer(s: float, eps: float) -> float:
-    """s / (|s| + eps), the smoothed switch of eqs (31), (52)."""
+    """s / (|s| + eps), the smoothed switch of eqs (31), (52).
+
+    Parameters
+    ----------
+    s : float
+        Sliding variable.
+    eps : float
+        Boundary-layer width (> 0).
+    """
     return s / (abs(s) + eps)
 
 
@@ -61,6 +95,15 @@ def predefined_time_function(x: float, p: float, T_c: float) -> float:
 
     The printed form lacks sign(x) and |x| (x^p is complex for x < 0). Then x' = -phi_p
     reaches 0 at T(x0) = T_c (1 - exp(-|x0|^p)) < T_c from any x0.
+
+    Parameters
+    ----------
+    x : float
+        Argument.
+    p : float
+        Predefined-time exponent, 0 < p < 1.
+    T_c : float
+        Predefined settling-time bound [s].
     """
     ax = abs(x)
     if ax == 0.0:
@@ -74,6 +117,17 @@ def predefined_time_term(s: float, p: float, T_c: float, gamma: float) -> float:
 
     Alone it gives V' <= -exp(V^p) V^((gamma+1)/2) / (p T_c) (the (sqrt 2) cancels exactly,
     E-D6), so s settles within T_c Gamma((1 - beta)/p), beta = (gamma+1)/2 (E-D5).
+
+    Parameters
+    ----------
+    s : float
+        Sliding variable.
+    p : float
+        Predefined-time exponent, 0 < p < 1.
+    T_c : float
+        Predefined settling-time bound [s].
+    gamma : float
+        Exponent of sig^gamma(s).
     """
     v = 0.5 * s * s
     return math.exp(min(v**p, 700.0)) * sig(s, gamma) / (math.sqrt(2.0) ** (gamma + 1.0) * p * T_c)
@@ -81,26 +135,62 @@ def predefined_time_term(s: float, p: float, T_c: float, gamma: float) -> float:
 
 @kernel
 def funnel(t: float, rho_0: float, rho_ss: float, a_r: float) -> float:
-    """rho(t) = (rho_0 - rho_ss) exp(-a_r t) + rho_ss, the performance funnel, eq (20)."""
+    """rho(t) = (rho_0 - rho_ss) exp(-a_r t) + rho_ss, the performance funnel, eq (20).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    rho_0 : float
+        Initial funnel width [rad].
+    rho_ss : float
+        Steady-state funnel width [rad].
+    a_r : float
+        Funnel decay rate [1/s].
+    """
     return (rho_0 - rho_ss) * math.exp(-a_r * t) + rho_ss
 
 
 @kernel
 def normalised_error(e: float, rho: float, zeta_max: float) -> float:
-    """zeta = e / rho, eq (22), clipped to +-zeta_max so it stays strictly inside (E-D3)."""
+    """zeta = e / rho, eq (22), clipped to +-zeta_max so it stays strictly inside (E-D3).
+
+    Parameters
+    ----------
+    e : float
+        Heading error psi_d - psi, eq (46) [rad].
+    rho : float
+        Funnel width rho(t) [rad].
+    zeta_max : float
+        Clip of |zeta| (< 1, E-D3).
+    """
     z = e / rho
     return min(max(z, -zeta_max), zeta_max)
 
 
 @kernel
 def funnel_transform(zeta: float, kappa: float) -> float:
-    """Lambda = tan(kappa zeta), eq (23), 0 < kappa < pi/2 (kappa = 50 deg, E-D4). Signed."""
+    """Lambda = tan(kappa zeta), eq (23), 0 < kappa < pi/2 (kappa = 50 deg, E-D4). Signed.
+
+    Parameters
+    ----------
+    zeta : float
+        Normalised error e / rho.
+    kappa : float
+        Funnel-transform scale, 0 < kappa < pi/2 [rad].
+    """
     return math.tan(kappa * zeta)
 
 
 @kernel
 def wrap_angle(a: float) -> float:
-    """Wrap an angle into (-pi, pi] (E-F3)."""
+    """Wrap an angle into (-pi, pi] (E-F3).
+
+    Parameters
+    ----------
+    a : float
+        Angle [rad].
+    """
     two_pi = 2.0 * math.pi
     w = a - two_pi * math.floor((a + math.pi) / two_pi)
     return math.pi if w == -math.pi else w

@@ -92,7 +92,21 @@ def adrc_eso_gains(omega_o: float, a: float) -> tuple[float, float, float, float
 
 
 def adrc_eso_error_matrix(a: float, l1: float, l2: float, l3: float, l4: float) -> np.ndarray:
-    """Error dynamics matrix of the 4-state ESO for (psi - z_1, ..., f - z_4)."""
+    """Error dynamics matrix of the 4-state ESO for (psi - z_1, ..., f - z_4).
+
+    Parameters
+    ----------
+    a : float
+        Yaw damping rate a = N_r/I_z of the model [1/s].
+    l1 : float
+        Observer gain 1.
+    l2 : float
+        Observer gain 2.
+    l3 : float
+        Observer gain 3.
+    l4 : float
+        Observer gain 4.
+    """
     return np.array([[-l1, 1.0, 0.0, 0.0], [-l2, 0.0, 1.0, 0.0], [-l3, 0.0, -a, 1.0],
                      [-l4, 0.0, 0.0, 0.0]])
 
@@ -100,7 +114,25 @@ def adrc_eso_error_matrix(a: float, l1: float, l2: float, l3: float, l4: float) 
 @kernel
 def adrc_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
                 cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
-    """One tick of ``adrc`` (kernel signature of :class:`uph.control.CompiledController`)."""
+    """One tick of ``adrc`` (kernel signature of :class:`uph.control.CompiledController`).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    state : ndarray
+        Controller state of the previous tick (read only).
+    meas : ndarray (N_MEAS,)
+        t, eta[6], nu[6], delta.
+    ref : ndarray (N_REF,)
+        u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''.
+    cmd : ndarray (N_CMD,)
+        Output: thrust [N], rudder command [rad].
+    new_state : ndarray
+        Output: the controller state for the next tick.
+    diag : ndarray
+        Output: one slot per diagnostic name.
+    """
     t = meas[0]
     h = tick_interval(c, state, t)
     thrust, P_u, e_u, sigma_u, integrand = surge_command(c, state[S_INTEGRAL], meas, ref[0],

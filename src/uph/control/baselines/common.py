@@ -62,7 +62,19 @@ DEFAULT_OBSERVER_RATIO = 5.0
 
 
 def positive(name: str, value: float, low: float = 0.0, high: float = math.inf) -> float:
-    """``value`` as a float in (low, high), or a one-line ParameterError naming ``name``."""
+    """``value`` as a float in (low, high), or a one-line ParameterError naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        Knob name for the error message.
+    value : float
+        Value to check.
+    low : float
+        Exclusive lower bound.
+    high : float
+        Exclusive upper bound.
+    """
     x = float(value)
     if not (math.isfinite(x) or high == math.inf and x == math.inf) or not low < x < high:
         raise ParameterError(f"{name} = {value!r}: allowed range ({low:g}, {high:g})")
@@ -130,7 +142,17 @@ def common_constants(p: Params, surge_pt: bool = False) -> list[float]:
 
 @kernel
 def tick_interval(c: np.ndarray, state: np.ndarray, t: float) -> float:
-    """Time since the previous tick [s] (0 on the first tick)."""
+    """Time since the previous tick [s] (0 on the first tick).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    state : ndarray
+        Controller state of the previous tick.
+    t : float
+        Time [s].
+    """
     return t - state[S_TIME] if state[S_STARTED] > 0.5 else 0.0
 
 
@@ -138,6 +160,19 @@ def tick_interval(c: np.ndarray, state: np.ndarray, t: float) -> float:
 def surge_command(c: np.ndarray, integral: float, meas: np.ndarray, u_d: float,
                   u_d_dot: float) -> tuple[float, float, float, float, float]:
     """The built-in surge law (29)/(38) on the shared constants, and the rudder gain.
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    integral : float
+        Surge integral of the surface (27) [m].
+    meas : ndarray (N_MEAS,)
+        t, eta[6], nu[6], delta.
+    u_d : float
+        Surge reference [m/s].
+    u_d_dot : float
+        Its derivative [m/s^2].
 
     Returns
     -------
@@ -160,13 +195,27 @@ def surge_command(c: np.ndarray, integral: float, meas: np.ndarray, u_d: float,
 
 @kernel
 def measured_heading_rate(meas: np.ndarray) -> float:
-    """psi' from the Euler kinematics (eq 1): the heading rate the laws use (E-A7)."""
+    """psi' from the Euler kinematics (eq 1): the heading rate the laws use (E-A7).
+
+    Parameters
+    ----------
+    meas : ndarray (N_MEAS,)
+        t, eta[6], nu[6], delta.
+    """
     return heading_rate(meas[4], meas[5], meas[11], meas[12])
 
 
 @kernel
 def rudder_gain(c: np.ndarray, P_u: float) -> float:
-    """b = x_delta P_u / I_z [1/s^2], the rudder's yaw-acceleration gain (eq 39)."""
+    """b = x_delta P_u / I_z [1/s^2], the rudder's yaw-acceleration gain (eq 39).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    P_u : float
+        Thrust the law assumes over this tick [N].
+    """
     return c[C_XD] * P_u / c[C_IZ]
 
 
@@ -198,7 +247,17 @@ def lag_inversion(v: float, delta: float, psi_ddot: float, a: float, b: float,
 @kernel
 def limit_direction(c: np.ndarray, u_r: float, delta: float) -> float:
     """+1 / -1 if the rudder command ``u_r`` runs into the angle or the slew limit upwards /
-    downwards, else 0 (conditional-integration anti-windup, MSS ``headingAutopilot.m``)."""
+    downwards, else 0 (conditional-integration anti-windup, MSS ``headingAutopilot.m``).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    u_r : float
+        Rudder command [rad].
+    delta : float
+        Rudder angle [rad].
+    """
     d_max, t_d, rate_max = c[C_DMAX], c[C_TD], c[C_RATE]
     if u_r >= d_max or (u_r - delta) / t_d >= rate_max:
         return 1.0
@@ -209,7 +268,17 @@ def limit_direction(c: np.ndarray, u_r: float, delta: float) -> float:
 
 @kernel
 def applied_rudder_rate(c: np.ndarray, u_r: float, delta: float) -> float:
-    """delta' the actuator gives for command u_r (the plant's own model, eq (43) + limits)."""
+    """delta' the actuator gives for command u_r (the plant's own model, eq (43) + limits).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    u_r : float
+        Rudder command [rad].
+    delta : float
+        Rudder angle [rad].
+    """
     return rudder_rate(delta, u_r, c[C_TD], c[C_RATE], c[C_DMAX])
 
 
@@ -229,6 +298,17 @@ def yaw_eso_error_matrix(a: float, l1: float, l2: float, l3: float) -> np.ndarra
 
     The measured rate enters the model term -a r, so a drops out: the matrix is the chain
     [[-l1, 1, 0], [-l2, 0, 1], [-l3, 0, 0]] for every a (kept as an argument to say so).
+
+    Parameters
+    ----------
+    a : float
+        Yaw damping rate a = N_r/I_z of the model [1/s] (drops out).
+    l1 : float
+        Observer gain 1.
+    l2 : float
+        Observer gain 2.
+    l3 : float
+        Observer gain 3.
     """
     del a
     return np.array([[-l1, 1.0, 0.0], [-l2, 0.0, 1.0], [-l3, 0.0, 0.0]])
@@ -244,6 +324,31 @@ def yaw_eso_advance(r_hat: float, x2: float, x3: float, rate: float, delta: floa
 
     with x2^ -> d/I_z and x3^ -> d'/I_z. ``rate``, ``delta`` and ``b`` are the values held
     over the step (those of the previous tick). Forward Euler is adequate for w_o h <= 0.1.
+
+    Parameters
+    ----------
+    r_hat : float
+        Estimated yaw rate [rad/s].
+    x2 : float
+        Estimated disturbance d/I_z [rad/s^2].
+    x3 : float
+        Estimated disturbance rate d'/I_z [rad/s^3].
+    rate : float
+        Measured heading rate [rad/s].
+    delta : float
+        Rudder angle [rad].
+    a : float
+        Yaw damping rate a = N_r/I_z of the model [1/s].
+    b : float
+        Rudder yaw-acceleration gain x_delta P_u / I_z [1/s^2].
+    l1 : float
+        Observer gain 1.
+    l2 : float
+        Observer gain 2.
+    l3 : float
+        Observer gain 3.
+    h : float
+        Step of the observer [s] (time since the previous tick).
     """
     eps = rate - r_hat
     return (r_hat + h * (-a * rate + b * math.sin(delta) + x2 + l1 * eps),
@@ -260,7 +365,27 @@ N_ESO = 6
 def yaw_eso_estimate(state: np.ndarray, base: int, rate: float, a: float, l1: float,
                      l2: float, l3: float, h: float) -> tuple[float, float, float]:
     """The yaw ESO at this tick: its block at ``state[base:]`` advanced by h (the time since
-    the previous tick); on the first tick r^ = the measured rate, x2^ = x3^ = 0."""
+    the previous tick); on the first tick r^ = the measured rate, x2^ = x3^ = 0.
+
+    Parameters
+    ----------
+    state : ndarray
+        Controller state of the previous tick.
+    base : int
+        Index of the observer's block in the state array.
+    rate : float
+        Measured heading rate [rad/s].
+    a : float
+        Yaw damping rate a = N_r/I_z of the model [1/s].
+    l1 : float
+        Observer gain 1.
+    l2 : float
+        Observer gain 2.
+    l3 : float
+        Observer gain 3.
+    h : float
+        Step of the observer [s] (time since the previous tick).
+    """
     if state[S_STARTED] < 0.5:
         return rate, 0.0, 0.0
     return yaw_eso_advance(state[base + ESO_R], state[base + ESO_X2], state[base + ESO_X3],
@@ -271,7 +396,27 @@ def yaw_eso_estimate(state: np.ndarray, base: int, rate: float, a: float, l1: fl
 @kernel
 def yaw_eso_store(new_state: np.ndarray, base: int, r_hat: float, x2: float, x3: float,
                   rate: float, delta: float, b: float) -> None:
-    """Write the yaw ESO's block for the next tick."""
+    """Write the yaw ESO's block for the next tick.
+
+    Parameters
+    ----------
+    new_state : ndarray
+        Output: the controller state for the next tick.
+    base : int
+        Index of the observer's block in the state array.
+    r_hat : float
+        Estimated yaw rate [rad/s].
+    x2 : float
+        Estimated disturbance d/I_z [rad/s^2].
+    x3 : float
+        Estimated disturbance rate d'/I_z [rad/s^3].
+    rate : float
+        Measured heading rate [rad/s].
+    delta : float
+        Rudder angle [rad].
+    b : float
+        Rudder yaw-acceleration gain x_delta P_u / I_z [1/s^2].
+    """
     new_state[base + ESO_R] = r_hat
     new_state[base + ESO_X2] = x2
     new_state[base + ESO_X3] = x3
@@ -284,7 +429,31 @@ def yaw_eso_store(new_state: np.ndarray, base: int, r_hat: float, x2: float, x3:
 def store_common(new_state: np.ndarray, diag: np.ndarray, integral: float, t: float,
                  e_u: float, sigma_u: float, e: float, de: float, dde: float,
                  P_u: float) -> None:
-    """Write the shared state prefix and the shared diagnostics."""
+    """Write the shared state prefix and the shared diagnostics.
+
+    Parameters
+    ----------
+    new_state : ndarray
+        Output: the controller state for the next tick.
+    diag : ndarray
+        Output: one slot per diagnostic name.
+    integral : float
+        Surge integral for the next tick [m].
+    t : float
+        Time of this tick [s].
+    e_u : float
+        Surge error u_d - u [m/s].
+    sigma_u : float
+        Surge sliding variable, eq (27) [m/s].
+    e : float
+        Heading error psi_d - psi, eq (46) [rad].
+    de : float
+        Heading-rate error psi_d' - psi' [rad/s].
+    dde : float
+        Heading-acceleration error psi_d'' - psi'' [rad/s^2].
+    P_u : float
+        Thrust the law assumes over this tick [N].
+    """
     new_state[S_INTEGRAL] = integral
     new_state[S_TIME] = t
     new_state[S_STARTED] = 1.0
@@ -328,6 +497,23 @@ def ndo_advance(z: float, rate: float, delta: float, a: float, b: float, l0: flo
     d^/I_z = z + l0 r and z' = -l0 z - l0 (l0 r - a r + b sin(delta)), the estimate obeys
     (d^/I_z)' = l0 (d/I_z - d^/I_z): first order, no overshoot, d^ only (no d'^).
     ``rate``, ``delta`` and ``b`` are the values held over the step.
+
+    Parameters
+    ----------
+    z : float
+        Observer's internal state.
+    rate : float
+        Measured heading rate [rad/s].
+    delta : float
+        Rudder angle [rad].
+    a : float
+        Yaw damping rate a = N_r/I_z of the model [1/s].
+    b : float
+        Rudder yaw-acceleration gain x_delta P_u / I_z [1/s^2].
+    l0 : float
+        Observer gain (its bandwidth) [1/s].
+    h : float
+        Step of the observer [s] (time since the previous tick).
     """
     beta = math.exp(-l0 * h)
     return beta * z - (1.0 - beta) * (l0 * rate - a * rate + b * math.sin(delta))

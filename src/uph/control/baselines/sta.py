@@ -99,14 +99,42 @@ def sta_gains(L: float, k2_rule: str = "moreno-osorio") -> tuple[float, float]:
 
 
 def moreno_osorio_condition(k1: float, k2: float, L: float) -> bool:
-    """Whether k_2 > 3 L + 2 L^2 / k_1^2 (Moreno & Osorio 2012, as restated in the brief)."""
+    """Whether k_2 > 3 L + 2 L^2 / k_1^2 (Moreno & Osorio 2012, as restated in the brief).
+
+    Parameters
+    ----------
+    k1 : float
+        Super-twisting gain on sig^1/2(s).
+    k2 : float
+        Super-twisting gain on the integral of sign(s).
+    L : float
+        Lipschitz bound of the disturbance derivative.
+    """
     return k2 > 3.0 * L + 2.0 * L * L / (k1 * k1)
 
 
 @kernel
 def sta_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
                cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
-    """One tick of ``sta`` (kernel signature of :class:`uph.control.CompiledController`)."""
+    """One tick of ``sta`` (kernel signature of :class:`uph.control.CompiledController`).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    state : ndarray
+        Controller state of the previous tick (read only).
+    meas : ndarray (N_MEAS,)
+        t, eta[6], nu[6], delta.
+    ref : ndarray (N_REF,)
+        u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''.
+    cmd : ndarray (N_CMD,)
+        Output: thrust [N], rudder command [rad].
+    new_state : ndarray
+        Output: the controller state for the next tick.
+    diag : ndarray
+        Output: one slot per diagnostic name.
+    """
     t = meas[0]
     h = tick_interval(c, state, t)
     thrust, P_u, e_u, sigma_u, integrand = surge_command(c, state[S_INTEGRAL], meas, ref[0],
