@@ -373,8 +373,8 @@ def test_bench_compiled_copy_is_the_built_in_law(cid):
     assert twin.diag_names == ctrl.diag_names
     s, z = ctrl.initial_state(), twin.initial_state()
     for k in range(3):
-        m = Measurement(t=0.01 * k, eta=[0, 0, 0, 0.01, 0.02, 0.1 * k], nu=[7.0, 0.1, 0, 0, 0, 0.05],
-                        delta=0.01)
+        m = Measurement(t=0.01 * k, eta=[0, 0, 0, 0.01, 0.02, 0.1 * k],
+                        nu=[7.0, 0.1, 0, 0, 0, 0.05], delta=0.01)
         r = Reference(u_d=7.7, psi_d=0.5)
         (c1, s, d1), (c2, z, d2) = ctrl.step(s, m, r), twin.step(z, m, r)
         assert c1 == c2 and d1 == d2
