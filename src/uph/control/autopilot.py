@@ -18,10 +18,9 @@ Array layouts (float64):
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
-from numba.np.unsafe.ndarray import to_fixed_tuple as _to_fixed_tuple
 
 from uph.control.heading import (
     first_order_acceleration,
@@ -199,13 +198,11 @@ def build_constants(structure: Structure, p: Params,
                                rudder)
 
 
-to_fixed_tuple: Any = _to_fixed_tuple
-"""numba's array -> fixed-length tuple (an intrinsic whose stub mypy misreads; compiled only)."""
-
 N_STRUCTURE = len(Structure._fields)
 N_GAINS = len(Gains._fields)
 N_MODEL = len(DesignModel._fields)
 N_HEAD = N_STRUCTURE + N_GAINS + N_MODEL
+_MODEL_AT = N_STRUCTURE + N_GAINS
 """Scalars at the head of :func:`to_array`'s layout (then the three schedule arrays)."""
 
 
@@ -233,11 +230,19 @@ def from_array(c: np.ndarray) -> ControllerConstants:
     """
     n = (c.shape[0] - N_HEAD) // 3
     a = N_HEAD
-    flags = c[:N_STRUCTURE].astype(np.int64)
+    # Element by element, positionally (element i of a block is field i, as to_array wrote
+    # it): numba's to_fixed_tuple would check the length and raise, which keeps reference
+    # counting alive and made this copy 50 % slower; an astype would allocate per call. A
+    # field added to a type without an argument here fails when numba compiles this.
+    o, m = N_STRUCTURE, _MODEL_AT
     return ControllerConstants(
-        Structure(*to_fixed_tuple(flags, N_STRUCTURE)),
-        Gains(*to_fixed_tuple(c[N_STRUCTURE:N_STRUCTURE + N_GAINS], N_GAINS)),
-        DesignModel(*to_fixed_tuple(c[N_STRUCTURE + N_GAINS:N_HEAD], N_MODEL)),
+        Structure(int(c[0]), int(c[1]), int(c[2]), int(c[3]), int(c[4])),
+        Gains(c[o], c[o + 1], c[o + 2], c[o + 3], c[o + 4], c[o + 5], c[o + 6], c[o + 7],
+              c[o + 8], c[o + 9], c[o + 10], c[o + 11], c[o + 12], c[o + 13], c[o + 14],
+              c[o + 15], c[o + 16], c[o + 17], c[o + 18], c[o + 19], c[o + 20], c[o + 21],
+              c[o + 22], c[o + 23], c[o + 24], c[o + 25], c[o + 26], c[o + 27]),
+        DesignModel(c[m], c[m + 1], c[m + 2], c[m + 3], c[m + 4], c[m + 5], c[m + 6],
+                    c[m + 7], c[m + 8], c[m + 9], c[m + 10], c[m + 11]),
         c[a:a + n], c[a + n:a + 2 * n], c[a + 2 * n:a + 3 * n])
 
 
