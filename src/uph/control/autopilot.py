@@ -13,6 +13,11 @@ Array layouts (float64):
 - command (2,): thrust [N], rudder angle command [rad]
 - state (5,): surge integral, previous psi', thrust applied this tick, previous t, started flag
 - diagnostics (N_DIAG,): see ``DIAG_NAMES``
+
+Constants (:class:`ControllerConstants`, from :func:`build_constants`): a
+:class:`Structure` (integer law id ``LAW_*`` and 0/1 term flags), the :class:`Gains` of the
+parameter schema, the controller's :class:`DesignModel` of the boat, and the open-loop
+schedule. :func:`to_array` / :func:`from_array` flatten them for a ``CompiledController``.
 """
 
 from __future__ import annotations

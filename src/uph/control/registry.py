@@ -175,7 +175,7 @@ class Controller:
         autopilot.step(self.constants, np.asarray(state, float), np.asarray(meas, float),
                        np.asarray(ref, float), cmd, new_state, diag)
         return (limit_command(Command(float(cmd[0]), float(cmd[1])), self.limits), new_state,
-                dict(zip(autopilot.DIAG_NAMES, map(float, diag), strict=True)))
+                dict(zip(self.diag_names, map(float, diag), strict=True)))
 
 
 def make(controller_id: str, p: Params,
@@ -190,8 +190,9 @@ def make(controller_id: str, p: Params,
     schedule : (times, thrust, rudder), optional
         Piecewise-constant commands for ``open-loop`` [s, N, rad].
     """
-    return Controller(controller_id, controller_constants(controller_id, p, schedule),
-                      ActuatorLimits.of(p))
+    spec = get_spec(controller_id)
+    return Controller(controller_id, spec.constants(p, schedule), ActuatorLimits.of(p),
+                      diag_names=spec.diag_names)
 
 
 @dataclass(frozen=True)

@@ -128,7 +128,12 @@ class Disturbance:
 
 @dataclass(frozen=True)
 class ControllerGains:
-    """Table 4 gains and the completions the control laws need."""
+    """Table 4 gains and the completions the control laws need.
+
+    Every float field but ``rate_hz`` is a law gain: the built-in autopilots receive them, by
+    name and in this order, as ``uph.control.autopilot.Gains`` (checked when that module is
+    imported, so a gain added here and not there is an import error).
+    """
 
     c_u1: float
     c_u2: float
