@@ -249,12 +249,12 @@ class ControllerProtocol(Protocol):
 
         Parameters
         ----------
-        state : object
-            State returned by the previous tick (not modified).
+        state : any
+            The state returned by ``initial_state()`` or the previous tick (not modified).
         measurement : Measurement
-            What the sensors report.
+            What the sensors report at t.
         reference : Reference
-            Commanded speed and heading with derivatives.
+            The reference and its derivatives at t.
         """
 
 
