@@ -5,6 +5,12 @@ Writes (the contract in shared/design/architecture.md)::
 
     DIR/report.html  DIR/figures/fig05-*.png ... fig11-*.png  DIR/metrics.json
     DIR/runs/SCENARIO__CONTROLLER__MODEL.nc
+
+and, with the ``physical`` model, the porpoising experiment of issue 10: Table 5 on real
+porpoising (scenario ``porpoising``, the four paper controllers; claims
+``porpoising-table5-*``), the heading disturbance it causes against the same boat that does
+not porpoise (``metrics.json`` key ``physical_porpoising``), the ``speed-ramp`` run, and
+``figures/fig12-porpoising-trim-heading-physical.png``, ``fig13-speed-ramp-physical.png``.
 """
 
 from __future__ import annotations
@@ -25,10 +31,12 @@ from uph.analysis.claims import (
     NOT_REPRODUCED,
     NOT_RUN,
     PARTIAL,
+    PORPOISING_SCENARIO,
     REPRODUCED,
     RunKey,
     abstract_claims,
     evaluate_claims,
+    heading_disturbance,
 )
 from uph.analysis.metrics import metrics as run_metrics
 from uph.analysis.runmetrics import RunMetrics
@@ -37,7 +45,7 @@ from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
 from uph.params import Params
 from uph.progress import Progress
-from uph.scenarios.registry import PAPER_SCENARIOS
+from uph.scenarios.registry import PAPER_SCENARIOS, get_scenario
 from uph.sim.simulate import resolve_params, simulate, step_counts
 
 BASELINES = ("pid", "sta", "tsmc-2nd-dob", "adrc")
@@ -46,6 +54,17 @@ that are registered: :func:`available_baselines`)."""
 
 ACTUATOR_RUN = ("rudder-step", "open-loop")
 """The actuator test of Fig. 5 (scenario, controller), run for every model."""
+
+PHYSICAL_MODEL = "physical"
+"""The model the porpoising and speed-ramp experiments run on (the paper model cannot
+porpoise: its heave and pitch sit on constant springs)."""
+
+SPEED_RAMP_RUN = ("speed-ramp", "pptsmc-2nd")
+"""The speed-ramp experiment (scenario, controller): trim, sinkage, resistance against speed."""
+
+DISTURBANCE_WINDOW_S = 20.0
+"""The heading disturbance of porpoising is measured after this time [s] (the start-up
+transient of the sine command and the growth of the limit cycle are over)."""
 
 EMPTY_METRICS: dict[str, Any] = {
     k: v for k, v in RunMetrics().to_dict().items() if isinstance(v, dict)}
@@ -247,6 +266,94 @@ def _docs_href(out: Path) -> str:
     return "docs/model.md"
 
 
+def _porpoising_boats(stable_lcg: float) -> dict[str, Params]:
+    """The boats of the physical experiments: porpoising, stable and speed-ramp."""
+    porp = get_scenario(PORPOISING_SCENARIO).params(resolve_params(PHYSICAL_MODEL))
+    return {"porpoising": porp, "stable": porp.replace({"planing.lcg": stable_lcg}),
+            "speed-ramp": get_scenario(SPEED_RAMP_RUN[0]).params(
+                resolve_params(PHYSICAL_MODEL))}
+
+
+def porpoising_summary(runs: dict[RunKey, xr.Dataset], stable: dict[str, xr.Dataset],
+                       stable_lcg: float) -> dict[str, Any]:
+    """How large a heading disturbance real porpoising produces (issue 10, item 6).
+
+    Parameters
+    ----------
+    runs : dict
+        The reproduction's runs; those of ``(porpoising, c, physical)`` are used.
+    stable : dict
+        Controller id -> the same run on the boat with ``planing.lcg`` = ``stable_lcg``.
+    stable_lcg : float
+        The LCG [m] of the boat that does not porpoise (the physical set's own).
+
+    Returns
+    -------
+    dict
+        ``scenario``, ``model``, ``window_s`` (measurement window), ``lcg_m`` and
+        ``margin_per_s`` / ``frequency_hz`` at 10 kn for ``porpoising`` and ``stable``, and
+        ``rows``: per controller the :func:`~uph.analysis.claims.heading_disturbance` of
+        both boats (None where a run diverged).
+    """
+    from uph.model import porpoising_margin
+
+    boats = _porpoising_boats(stable_lcg)
+    u0 = get_scenario(PORPOISING_SCENARIO).u0
+    info: dict[str, Any] = {"scenario": PORPOISING_SCENARIO, "model": PHYSICAL_MODEL,
+                            "window_s": [DISTURBANCE_WINDOW_S, None], "lcg_m": {},
+                            "margin_per_s": {}, "frequency_hz": {}}
+    for name in ("porpoising", "stable"):
+        growth, freq = porpoising_margin(boats[name], u0)
+        info["lcg_m"][name] = boats[name].planing.lcg
+        info["margin_per_s"][name] = float(f"{growth:.4g}")
+        info["frequency_hz"][name] = float(f"{freq:.4g}")
+    rows = []
+    for c in PAPER_CONTROLLERS:
+        ds_p = runs.get((PORPOISING_SCENARIO, c, PHYSICAL_MODEL))
+        ds_s = stable.get(c)
+        rows.append({"controller": c,
+                     "porpoising": None if ds_p is None
+                     else heading_disturbance(ds_p, DISTURBANCE_WINDOW_S),
+                     "stable": None if ds_s is None
+                     else heading_disturbance(ds_s, DISTURBANCE_WINDOW_S)})
+    info["rows"] = rows
+    return info
+
+
+def physical_experiment(stable: dict[str, xr.Dataset], stable_lcg: float) -> Any:
+    """The :class:`~uph.report.figures.PhysicalExperiment` Figures 12 and 13 draw.
+
+    Parameters
+    ----------
+    stable : dict
+        Controller id -> porpoising-scenario run of the boat that does not porpoise.
+    stable_lcg : float
+        Its LCG [m].
+
+    Returns
+    -------
+    PhysicalExperiment
+        Reference attitudes of the three boats, the stable runs, the equilibrium curves of
+        the speed-ramp and porpoising boats from 5 to 25 kn and the two LCGs.
+    """
+    import numpy as np
+
+    from uph.model import equilibrium_curve, plant_constants
+    from uph.report.figures import PhysicalExperiment
+    from uph.units import KNOT
+
+    boats = _porpoising_boats(stable_lcg)
+    attitude = {}
+    for name, p in boats.items():
+        pc = plant_constants(p)  # the plant measures pitch and heave from this attitude
+        attitude[name] = (pc.tau_ref, pc.z_ref)
+    speeds = np.linspace(5.0, 25.0, 81) * KNOT
+    return PhysicalExperiment(attitude=attitude, stable=stable,
+                              curve=equilibrium_curve(boats["speed-ramp"], speeds),
+                              lcg=(boats["porpoising"].planing.lcg, stable_lcg),
+                              curve_porpoising=equilibrium_curve(boats["porpoising"], speeds))
+
+
 def available_baselines(ids: Sequence[str] = BASELINES) -> tuple[str, ...]:
     """The ids of ``ids`` that are registered controllers (``uph.control.CONTROLLERS``).
 
@@ -298,18 +405,27 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
         ``beyond_the_paper`` (``baselines`` run, ``comparators`` of the abstract's claim).
     """
     from uph.report import build_report, make_figures
+    from uph.report.figures import make_physical_figures
 
     step_counts(300.0, dt, 1000.0, 100.0)  # a bad dt is refused before anything is written
     base = available_baselines() if baselines is None else tuple(baselines)
     prepare_output(out)
     keys = [(s, c, m) for m in models for s in PAPER_SCENARIOS for c in PAPER_CONTROLLERS]
     keys += [(ACTUATOR_RUN[0], ACTUATOR_RUN[1], m) for m in models]
+    physical = PHYSICAL_MODEL in models
+    porp_keys = [(PORPOISING_SCENARIO, c, PHYSICAL_MODEL) for c in PAPER_CONTROLLERS]
+    if physical:
+        keys += [*porp_keys, (*SPEED_RAMP_RUN, PHYSICAL_MODEL)]
     keys += [k for k in ((s, b, m) for m in models for s in PAPER_SCENARIOS for b in base)
              if k not in keys]
     n_sens = sum(len(SENSITIVITY.get(m, ())) for m in models)
-    bar = Progress(len(keys) + n_sens + 1, enabled=progress, unit="runs")
+    n_stable = len(porp_keys) if physical else 0
+    bar = Progress(len(keys) + n_stable + n_sens + 1, enabled=progress, unit="runs")
     simulate("paper-step", controller="pptsmc-2nd", duration=0.01)  # compile once, up front
     results = run_all(keys, dt, bar, workers)
+    stable_lcg = resolve_params(PHYSICAL_MODEL).planing.lcg
+    stable = (run_all(porp_keys, dt, bar, workers, overrides={"planing.lcg": stable_lcg})
+              if physical else {})
 
     runs: dict[RunKey, xr.Dataset] = {}
     written: set[str] = set()
@@ -346,6 +462,11 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     figures: list[Path] = []
     for model in models:
         figures += make_figures(runs, out / "figures", model)
+    if physical:
+        stable_runs = {k[1]: ds for k, (ds, _) in stable.items() if ds is not None}
+        doc["physical_porpoising"] = porpoising_summary(runs, stable_runs, stable_lcg)
+        figures += make_physical_figures(runs, out / "figures",
+                                         physical_experiment(stable_runs, stable_lcg))
     # Files of an earlier invocation that this one did not write would disagree with
     # metrics.json (another --model, or a run that now diverges): remove them.
     for stale in (out / "runs").glob("*.nc"):

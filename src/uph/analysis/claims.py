@@ -41,6 +41,11 @@ DEPENDS_ON: dict[str, str] = {
     "predefined-time-surge": "the surge drag left in d_u exceeds c_u3, so sigma_u cannot reach "
     "0 (E-D7, E-E1)",
     "fig10-surge-unchanged": "where D_q acts: it never enters the surge channel in either model",
+    "porpoising-table5-itae-ratio": "real porpoising (the porpoising scenario, physical model: "
+    "LCG 0.40 m, 10 kn) moves the heading by about a degree through the modulated thrust "
+    "vector and hull side force, not by the injected D_q of Sec. 4.3; the same sliding-phase "
+    "argument as table5-itae-ratio",
+    "porpoising-table5-max-error-ratio": "as porpoising-table5-itae-ratio",
     "abstract-superior": "each baseline's tuning rule from the nominal model (docs/model.md, "
     "baselines; none is tuned to win or lose), the disturbance's size (kappa_c) and the "
     "rudder effort each law spends (shown in the note; no iso-effort retuning)",
@@ -326,7 +331,62 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
                         REPRODUCED if abs(r - 1.0) <= 0.1 else NOT_REPRODUCED,
                         "surge ITAE with / without the disturbance, PTSMC_2nd; within +-10 %. "
                         "Holds by construction: D_q never enters the surge channel"))
+
+    c.extend(_porpoising_claims(model, metrics))
     return c
+
+
+PORPOISING_SCENARIO = "porpoising"
+"""The physical boat configured to porpoise (issue 10) with the paper's sine heading command:
+Table 5 measured on real porpoising instead of the injected moment of Sec. 4.3."""
+
+
+def _porpoising_claims(model: str, metrics: Mapping[RunKey, dict | None]
+                       ) -> list[dict[str, Any]]:
+    """Table 5's two ratios on :data:`PORPOISING_SCENARIO` (only if its runs were made)."""
+    kb, kp = (PORPOISING_SCENARIO, "ptsmc-2nd", model), (PORPOISING_SCENARIO, "pptsmc-2nd", model)
+    if kb not in metrics and kp not in metrics:
+        return []
+    pt, pp = metrics.get(kb), metrics.get(kp)
+    ids = ("porpoising-table5-itae-ratio", "porpoising-table5-max-error-ratio")
+    if not (pt and pp):
+        return [_claim(cid, None, None, model, NOT_RUN, "a porpoising run diverged")
+                for cid in ids]
+    out = []
+    for cid, key, paper, what in ((ids[0], "itae_deg_s", 0.78, "ITAE"),
+                                  (ids[1], "max_abs_error_deg", 0.37, "max|e|")):
+        r = pp["heading"][key] / pt["heading"][key]
+        out.append(_claim(cid, paper, r, model, _ratio_status(r, paper),
+                          f"{what}(P&PTSMC_2nd)/{what}(PTSMC_2nd) on the porpoising scenario "
+                          "(real porpoising, sine heading command, whole run); reproduced "
+                          "within +-20 %, partial if at most 0.95 (the paper's direction)"))
+    return out
+
+
+def heading_disturbance(ds: xr.Dataset, t0: float) -> dict[str, float]:
+    """How much a run's heading and pitch move after ``t0`` (the porpoising measurement).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run with ``heading_error`` and ``theta`` [rad].
+    t0 : float
+        Start of the window [s] (after the start-up transient).
+
+    Returns
+    -------
+    dict
+        ``max_abs_error_deg``, ``rms_error_deg`` (heading error) and ``pitch_p2p_deg``
+        (peak-to-peak pitch) over ``t >= t0``, rounded to six significant digits.
+    """
+    t = ds.time.values
+    w = t >= t0
+    e = ds.heading_error.values[w] / DEG
+    th = ds.theta.values[w] / DEG
+    vals = {"max_abs_error_deg": float(np.abs(e).max()),
+            "rms_error_deg": float(np.sqrt(np.mean(e * e))),
+            "pitch_p2p_deg": float(th.max() - th.min())}
+    return {k: float(f"{v:.6g}") for k, v in vals.items()}
 
 
 # --------------------------------------------------------------------- beyond the paper

@@ -36,8 +36,8 @@ from uph.io import atomic_path
 from uph.report.kit import paper_name
 from uph.units import DEG, KNOT
 
-__all__ = ["FIGURES", "FigureSpec", "RunKey", "Runs", "figure_filename", "figure_spec",
-           "make_figures"]
+__all__ = ["FIGURES", "PHYSICAL_FIGURES", "FigureSpec", "PhysicalExperiment", "RunKey", "Runs",
+           "figure_filename", "figure_spec", "make_figures", "make_physical_figures"]
 
 RunKey = tuple[str, str, str]
 """(scenario_id, controller_id, model_id)."""
@@ -194,7 +194,40 @@ FIGURES: tuple[FigureSpec, ...] = (
 )
 """The figures :func:`make_figures` writes, in order."""
 
-_BY_STEM = {f.stem: f for f in FIGURES}
+PORPOISING_SCENARIO = "porpoising"
+SPEED_RAMP_SCENARIO = "speed-ramp"
+SPEED_RAMP_CONTROLLER = "pptsmc-2nd"
+
+PHYSICAL_FIGURES: tuple[FigureSpec, ...] = (
+    FigureSpec(
+        "fig12-porpoising-trim-heading", 12,
+        "Trim and heading during real porpoising (issue 10)", "",
+        "The physical boat with its CG at 0.40 m (scenario porpoising: its heave-pitch "
+        "linearisation at 10 kn is unstable) under the paper's sine heading command 30 deg "
+        "sin(0.157 t), with PTSMC_2nd and P&PTSMC_2nd; grey: the same run of the same boat "
+        "with the physical set's own LCG (no porpoising). Trim = reference trim + pitch. (d) "
+        "zooms into four seconds: the pitch limit cycle and the heading error it causes.",
+        ((PORPOISING_SCENARIO, "ptsmc-2nd"), (PORPOISING_SCENARIO, "pptsmc-2nd")),
+    ),
+    FigureSpec(
+        "fig13-speed-ramp", 13,
+        "Trim, sinkage, resistance, porpoising margin vs speed (issue 10)", "",
+        "Scenario speed-ramp (5 to 25 kn over 120 s, heading held, P&PTSMC_2nd) on the "
+        "physical boat, against the run's surge speed; dashed: the steady state "
+        "uph.model.equilibrium_curve at each speed. (c) draws the run's thrust (light: as "
+        "logged, with the surge law's kick at every 1/6 kn step of the reference; solid: its "
+        "mean over each 1 s step), which equals the resistance plus m du/dt (about 2 N on "
+        "this ramp). (d) is the largest real part of the linear heave-pitch eigenvalues (> 0: "
+        "porpoising), not measured from the run, for this boat and (dotted) the porpoising "
+        "scenario's boat with its CG at 0.40 m; the run's pitch rate q on the right axis "
+        "shows where the run oscillated.",
+        ((SPEED_RAMP_SCENARIO, SPEED_RAMP_CONTROLLER),),
+    ),
+)
+"""The figures of the physical porpoising and speed-ramp experiments
+(:func:`make_physical_figures`)."""
+
+_BY_STEM = {f.stem: f for f in (*FIGURES, *PHYSICAL_FIGURES)}
 
 
 def figure_filename(stem: str, model: str) -> str:
@@ -229,7 +262,7 @@ def figure_spec(path: str | os.PathLike[str]) -> FigureSpec | None:
     name = Path(path).name
     if not name.endswith(".png"):
         return None
-    for spec in FIGURES:
+    for spec in (*FIGURES, *PHYSICAL_FIGURES):
         if name.startswith(spec.stem + "-"):
             return spec
     return None
@@ -583,6 +616,231 @@ def make_figures(runs: Runs, out_dir: Path, model: str) -> list[Path]:
             axes = fig.subplots(n_panels, 1, sharex=True, squeeze=False)[:, 0]
             draw(drawer, list(axes))
             axes[-1].set_xlabel("time [s]")
+            fig.suptitle(f"Fig. {spec.number} — {spec.title} (model: {model})", fontsize=10)
+            path = out_dir / figure_filename(spec.stem, model)
+            try:
+                _save_atomic(fig, path)
+            finally:
+                fig.clear()
+            written.append(path)
+    return written
+
+
+# ------------------------------------------------------- the physical experiments (issue 10)
+
+
+@dataclass(frozen=True)
+class PhysicalExperiment:
+    """What Figures 12 and 13 draw besides the runs.
+
+    Attributes
+    ----------
+    attitude : mapping
+        ``"porpoising"``, ``"stable"``, ``"speed-ramp"`` -> (reference trim [rad], reference
+        CG height [m]) of the boat of that run: the plant measures pitch and heave from it
+        (trim = reference trim + theta, CG height = reference height - z).
+    stable : mapping
+        Controller id -> run of the porpoising scenario on the boat that does not porpoise.
+    curve : mapping or None
+        :func:`uph.model.equilibrium_curve` of the speed-ramp boat (``speed`` [m/s], ``trim``
+        [rad], ``cg_height`` [m], ``resistance`` [N], ``margin`` [1/s]).
+    curve_porpoising : mapping or None
+        The same for the porpoising scenario's boat (only its ``margin`` is drawn).
+    lcg : tuple of float
+        (porpoising, stable) LCG [m] forward of the transom, for the legends.
+    """
+
+    attitude: Mapping[str, tuple[float, float]]
+    stable: Mapping[str, Any]
+    curve: Mapping[str, Any] | None
+    lcg: tuple[float, float]
+    curve_porpoising: Mapping[str, Any] | None = None
+
+
+_STABLE_STYLE: dict[str, Any] = {"color": "0.55", "linewidth": 1.0}
+_ZOOM_S = (60.0, 64.0)
+"""Window of Fig. 12 (d) [s]."""
+
+
+def _trim_deg(ds: Any, tau_ref: float) -> FloatArray | None:
+    theta = _values(ds, "theta")
+    return None if theta is None else (tau_ref + theta) / DEG
+
+
+def _fig12(axes: Sequence[Axes], runs: Runs, model: str, exp: PhysicalExperiment) -> None:
+    sc, two = PORPOISING_SCENARIO, ("ptsmc-2nd", "pptsmc-2nd")
+    tau_p = exp.attitude.get("porpoising", (0.0, 0.0))[0]
+    tau_s = exp.attitude.get("stable", (0.0, 0.0))[0]
+    lcg_p, lcg_s = exp.lcg
+    a = _Panel(axes[0], f"(a) trim (LCG {lcg_p:g} m porpoises; grey: LCG {lcg_s:g} m)", [], [])
+    b = _Panel(axes[1], "(b) heading angle", [], [])
+    c = _Panel(axes[2], "(c) heading-angle error", [], [])
+    for ctrl in two:
+        ds = runs.get((sc, ctrl, model))
+        if ds is None:
+            for p in (a, b, c):
+                p.missing.append(paper_name(ctrl))
+            continue
+        t = _time(ds)
+        style = {"color": _COLOURS.get(ctrl), "linestyle": _LINESTYLES.get(ctrl, "-"),
+                 "label": paper_name(ctrl), "linewidth": 0.8}
+        for p, y in ((a, _trim_deg(ds, tau_p)), (b, _values(ds, "psi")),
+                     (c, _values(ds, "heading_error"))):
+            if y is None:
+                continue
+            y = y if p is a else y / DEG
+            p.ax.plot(t, y, **style)
+            p.curves.append(y)
+    ref = next((runs[(sc, k, model)] for k in two if (sc, k, model) in runs), None)
+    psi_ref = None if ref is None else _values(ref, "psi_ref")
+    if psi_ref is not None:
+        b.ax.plot(_time(ref), psi_ref / DEG, label="reference", zorder=3, **_REF_STYLE)
+    ds_s = exp.stable.get("pptsmc-2nd")
+    if ds_s is not None:
+        t = _time(ds_s)
+        trim = _trim_deg(ds_s, tau_s)
+        if trim is not None:
+            a.ax.plot(t, trim, label=f"P&PTSMC_2nd, LCG {lcg_s:g} m", **_STABLE_STYLE)
+        c.ax.plot(t, ds_s.heading_error.values / DEG, label=f"P&PTSMC_2nd, LCG {lcg_s:g} m",
+                  **_STABLE_STYLE)
+    a.ax.set_ylabel("trim [deg]")
+    b.ax.set_ylabel("ψ [deg]")
+    c.ax.set_ylabel("ψ_d − ψ [deg]")
+    for p in (a, b, c):
+        _finish(p)
+    # (d): a few seconds of the limit cycle, trim (left) and heading error (right)
+    d = _Panel(axes[3], f"(d) P&PTSMC_2nd, {_ZOOM_S[0]:g}-{_ZOOM_S[1]:g} s: trim (solid) "
+               "and heading error (dotted, right axis)", [], [])
+    right = d.ax.twinx()
+    for ds, tau, colour, lab in ((runs.get((sc, "pptsmc-2nd", model)), tau_p, "tab:purple",
+                                  f"LCG {lcg_p:g} m"),
+                                 (ds_s, tau_s, "0.55", f"LCG {lcg_s:g} m")):
+        if ds is None:
+            d.missing.append(lab)
+            continue
+        t = _time(ds)
+        w = (t >= _ZOOM_S[0]) & (t <= _ZOOM_S[1])
+        trim = _trim_deg(ds, tau)
+        if trim is not None:
+            d.ax.plot(t[w], trim[w], color=colour, label=f"trim, {lab}")
+            d.curves.append(trim[w])
+        right.plot(t[w], ds.heading_error.values[w] / DEG, color=colour, linestyle=":",
+                   label=f"heading error, {lab}")
+    d.ax.set_ylabel("trim [deg]")
+    right.set_ylabel("ψ_d − ψ [deg]")
+    right.grid(False)
+    _finish(d)
+    axes[3].set_xlabel("time [s]")
+    axes[2].set_xlabel("time [s]")
+
+
+def _fig13(axes: Sequence[Axes], runs: Runs, model: str, exp: PhysicalExperiment) -> None:
+    ds = runs.get((SPEED_RAMP_SCENARIO, SPEED_RAMP_CONTROLLER, model))
+    tau_r, z_r = exp.attitude.get("speed-ramp", (0.0, 0.0))
+    titles = ("(a) trim", "(b) CG height above the calm waterline (sinkage)",
+              "(c) resistance", "(d) heave-pitch porpoising margin")
+    panels = [_Panel(ax, t, [], []) for ax, t in zip(axes, titles, strict=True)]
+    curve = exp.curve
+    if curve is not None:
+        kn = np.asarray(curve["speed"], dtype=float) / KNOT
+        for p, y in zip(panels, (np.asarray(curve["trim"]) / DEG,
+                                 np.asarray(curve["cg_height"]) * 1e3,
+                                 np.asarray(curve["resistance"]),
+                                 np.asarray(curve["margin"])), strict=True):
+            p.ax.plot(kn, y, label="equilibrium (uph.model.equilibrium_curve)", **_REF_STYLE)
+        m = np.asarray(curve["margin"], dtype=float)
+        unstable = np.where(np.isfinite(m), m > 0.0, False)
+        if unstable.any():
+            panels[3].ax.fill_between(kn, 0.0, 1.0, where=unstable, color="tab:red",
+                                      alpha=0.12, transform=panels[3].ax.get_xaxis_transform(),
+                                      label="porpoises (margin > 0)")
+        panels[3].ax.axhline(0.0, color="black", linewidth=0.8)
+        cp = exp.curve_porpoising
+        if cp is not None:
+            panels[3].ax.plot(np.asarray(cp["speed"], dtype=float) / KNOT,
+                              np.asarray(cp["margin"], dtype=float), color="tab:red",
+                              linestyle=":", label=f"equilibrium, LCG {exp.lcg[0]:g} m")
+    else:
+        for p in panels:
+            p.missing.append("equilibrium curve")
+    if ds is None:
+        for p in panels[:3]:
+            p.missing.append("speed-ramp run")
+    else:
+        u = _values(ds, "u")
+        kn_run = u / KNOT if u is not None else _time(ds)
+        eta = ds["eta"].values
+        series = ((tau_r + eta[:, 4]) / DEG, (z_r - eta[:, 2]) * 1e3, _values(ds, "thrust"))
+        for p, y, lab in zip(panels[:3], series, ("run", "run", "run: thrust"), strict=True):
+            if y is None:
+                p.missing.append(lab)
+                continue
+            light = p is panels[2]
+            p.ax.plot(kn_run, y, color="tab:purple", linewidth=0.6 if light else 0.9,
+                      alpha=0.35 if light else 1.0, label=lab)
+            p.curves.append(y)
+        thrust = series[2]
+        if thrust is not None and u is not None:
+            t = _time(ds)
+            edges = np.arange(0.0, math.floor(t[-1]) + 1.0)
+            idx = np.searchsorted(t, edges)
+            means = [(float(u[i:j].mean()), float(thrust[i:j].mean()))
+                     for i, j in zip(idx[:-1], idx[1:], strict=True) if j > i]
+            if means:
+                mu, mt = np.array(means).T
+                panels[2].ax.plot(mu / KNOT, mt, color="tab:purple", linewidth=1.2,
+                                  label="run: thrust, mean over each 1 s step")
+        q = _values(ds, "q")
+        if q is not None:
+            inset = panels[3].ax.twinx()
+            inset.plot(kn_run, q / DEG, color="tab:purple", linewidth=0.6, alpha=0.6)
+            inset.set_ylabel("run: pitch rate q [deg/s]", color="tab:purple")
+            inset.grid(False)
+    units = ("trim [deg]", "CG height [mm]", "R [N]", "max Re λ [1/s]")
+    for p, unit in zip(panels, units, strict=True):
+        p.ax.set_ylabel(unit)
+        _finish(p)
+    axes[-1].set_xlabel("surge speed [kn]")
+    axes[-1].set_xlim(5.0, 25.0)
+
+
+def make_physical_figures(runs: Runs, out_dir: Path, exp: PhysicalExperiment,
+                          model: str = "physical") -> list[Path]:
+    """Write Figures 12 (trim and heading during porpoising) and 13 (the speed ramp).
+
+    Parameters
+    ----------
+    runs : mapping
+        ``(scenario_id, controller_id, model_id) -> xarray.Dataset``; Figure 12 draws
+        ``("porpoising", c, model)`` for PTSMC_2nd and P&PTSMC_2nd, Figure 13
+        ``("speed-ramp", "pptsmc-2nd", model)``. Missing runs are noted in the panels.
+    out_dir : Path
+        Directory to write into (created if needed).
+    exp : PhysicalExperiment
+        Reference attitudes, the non-porpoising runs and the equilibrium curve.
+    model : str
+        Model id whose runs are drawn; it ends every file name.
+
+    Returns
+    -------
+    list of Path
+        The two files written, in the order of :data:`PHYSICAL_FIGURES`.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    with _style():
+        for spec, draw in zip(PHYSICAL_FIGURES, (_fig12, _fig13), strict=True):
+            fig = Figure(figsize=(7.0, 1.2 + 2.1 * 4), layout="constrained")
+            FigureCanvasAgg(fig)
+            if draw is _fig12:
+                gs = fig.add_gridspec(4, 1)
+                top = fig.add_subplot(gs[0])
+                axes = [top, fig.add_subplot(gs[1], sharex=top),
+                        fig.add_subplot(gs[2], sharex=top), fig.add_subplot(gs[3])]
+            else:
+                axes = list(fig.subplots(4, 1, sharex=True, squeeze=False)[:, 0])
+            draw(axes, runs, model, exp)
             fig.suptitle(f"Fig. {spec.number} — {spec.title} (model: {model})", fontsize=10)
             path = out_dir / figure_filename(spec.stem, model)
             try:
