@@ -83,7 +83,11 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
     ("Rudder: command limit 30 deg, first-order lag t_d = 0.9 s, slew 10 deg/s; eq (16) is "
      "inverted.", "e-c3-rudder"),
     ("paper model: D_q (C_f = 0.8) acts on heading through one fitted gain kappa_c; physical "
-     "model: D_q (C_f = 0.004) acts on pitch.", "paper-vs-physical"),
+     "model: nothing is injected, heave and pitch follow Savitsky/Faltinsen planing forces at "
+     "the instantaneous state and porpoising emerges (issue 10).", "paper-vs-physical"),
+    ("paper model: sway and yaw damping D_22 = 88.6 N s/m, D_66 = 11.9 N m s from the "
+     "planing sway-yaw model at 15 kn (LCG read as 1.47 ft); kappa_c refitted with it.",
+     "10-the-paper-sets-sway-and-yaw-damping-and-the-physical-porpoising-experiment-issue-10"),
     ("Heading law (51) with three signs corrected; (62) with +c_r4|Lambda| as its proof "
      "needs.", "e-f6-heading-law"),
     ("alpha_1 = 9/23 and alpha_2 = 9/16 (swapped in Table 4, eq 48); kappa_r = 50 deg.",
@@ -105,18 +109,25 @@ SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]]
         ("rudder.t_d", 0.5), ("rudder.t_d", 1.8),
         ("disturbance.heading_coupling", lambda p: 0.5 * p.disturbance.heading_coupling),
         ("disturbance.heading_coupling", lambda p: 1.5 * p.disturbance.heading_coupling),
-        ("damping.D_66", 0.1), ("damping.D_66", 23.0),
+        ("damping.D_66", 0.358), ("damping.D_66", 7.95), ("damping.D_66", 19.9),
         *_READINGS,
     ),
     "physical": (
         ("rudder.t_d", 0.5), ("rudder.t_d", 1.8),
-        ("restoring.K_55", 430.0), ("restoring.K_55", 1100.0),
-        ("damping.D_66", 0.1), ("damping.D_66", 23.0),
+        ("fin.A_f", 0.003), ("fin.A_f", 0.012),
+        ("planing.lcg", 0.38), ("planing.lcg", 0.42),
         *_READINGS,
     ),
 }
 """The least certain completions at the ends of their plausible ranges, and the other
-readings of the paper (values in the parameter files' units; docs/model.md#sensitivity)."""
+readings of the paper (values in the parameter files' units; docs/model.md#sensitivity).
+``paper``: D_66 at the sway-yaw model's values for 10 and 25 kn (7.95, 19.9 N m s) and the
+former 1 s time-constant completion (0.358). ``physical`` runs on :data:`SENSITIVITY_SCENARIO`
+(real porpoising), where its yaw damping and pitch stiffness come from the hydrodynamics
+(``damping.D_66``, ``restoring.K_55`` do not act): the fin area and the CG position instead."""
+
+SENSITIVITY_SCENARIO = {"paper": "paper-porpoising", "physical": "porpoising"}
+"""The scenario of each model's Table 5 in the sensitivity study."""
 
 
 def summary_line(doc: dict[str, Any], out: Path) -> str:
@@ -207,10 +218,10 @@ def run_all(keys: Iterable[RunKey], dt: float, progress: Progress | None = None,
     return out
 
 
-def _table5_ratios(results: dict[RunKey, tuple[xr.Dataset | None, str]], model: str
-                   ) -> tuple[float | None, float | None]:
-    pt = results.get(("paper-porpoising", "ptsmc-2nd", model), (None, ""))[0]
-    pp = results.get(("paper-porpoising", "pptsmc-2nd", model), (None, ""))[0]
+def _table5_ratios(results: dict[RunKey, tuple[xr.Dataset | None, str]], model: str,
+                   scenario: str = "paper-porpoising") -> tuple[float | None, float | None]:
+    pt = results.get((scenario, "ptsmc-2nd", model), (None, ""))[0]
+    pp = results.get((scenario, "pptsmc-2nd", model), (None, ""))[0]
     if pt is None or pp is None:
         return None, None
     a, b = run_metrics(pt)["heading"], run_metrics(pp)["heading"]
@@ -234,17 +245,20 @@ def sensitivity(models: tuple[str, ...], dt: float, progress: Progress | None = 
     Returns
     -------
     list of dict
-        Rows ``{"model", "parameter", "value", "nominal", "itae_ratio", "max_error_ratio"}``.
+        Rows ``{"model", "scenario", "parameter", "value", "nominal", "itae_ratio",
+        "max_error_ratio"}``.
     """
     rows: list[dict[str, Any]] = []
     for model in models:
-        p = resolve_params(model)
+        scenario = SENSITIVITY_SCENARIO.get(model, "paper-porpoising")
+        p = get_scenario(scenario).params(resolve_params(model))
         for key, value_or_rule in SENSITIVITY.get(model, ()):
             value = value_or_rule(p) if callable(value_or_rule) else value_or_rule
-            keys = [("paper-porpoising", c, model) for c in ("ptsmc-2nd", "pptsmc-2nd")]
+            keys = [(scenario, c, model) for c in ("ptsmc-2nd", "pptsmc-2nd")]
             res = run_all(keys, dt, None, overrides={key: value})
-            itae, emax = _table5_ratios(res, model)
-            rows.append({"model": model, "parameter": key, "value": _with_unit(p, key, value),
+            itae, emax = _table5_ratios(res, model, scenario)
+            rows.append({"model": model, "scenario": scenario, "parameter": key,
+                         "value": _with_unit(p, key, value),
                          "nominal": _with_unit(p, key, p.entries[key].value),
                          "itae_ratio": itae, "max_error_ratio": emax})
             if progress:

@@ -8,8 +8,10 @@ HTML-escaped. The file is written atomically (temporary file in the same directo
 :func:`os.replace`).
 
 Sections, in order: title and summary; Table 5 (paper vs measured, per model); the paper
-claims; the figures with captions; the modelling assumptions (links into ``docs/model.md``);
-the sensitivity study; the per-run metrics.
+claims; real porpoising in the ``physical`` model (Table 5 on the ``porpoising`` scenario and
+the heading disturbance porpoising causes; issue 10); the figures with captions; the
+modelling assumptions (links into ``docs/model.md``); the sensitivity study; the
+conventional controllers; the per-run metrics.
 """
 
 from __future__ import annotations
@@ -128,7 +130,8 @@ def _summary(runs: Runs, metrics_doc: Mapping[str, Any], models: Sequence[str]) 
     return f"<p>{text}</p>"
 
 
-def _table5(metrics_doc: Mapping[str, Any], models: Sequence[str]) -> str:
+def _table5(metrics_doc: Mapping[str, Any], models: Sequence[str],
+            scenario: str = TABLE5_SCENARIO) -> str:
     by_key = {(str(r.get("scenario")), str(r.get("controller")), str(r.get("model"))): r
               for r in _runs_list(metrics_doc)}
     p = PAPER_TABLE5
@@ -139,8 +142,10 @@ def _table5(metrics_doc: Mapping[str, Any], models: Sequence[str]) -> str:
              f"{p['max_ratio']:.2f}"]]
     classes = ["paper"]
     for m in models:
-        base = by_key.get((TABLE5_SCENARIO, TABLE5_BASE, m))
-        prop = by_key.get((TABLE5_SCENARIO, TABLE5_PROPOSED, m))
+        base = by_key.get((scenario, TABLE5_BASE, m))
+        prop = by_key.get((scenario, TABLE5_PROPOSED, m))
+        if scenario != TABLE5_SCENARIO and base is None and prop is None:
+            continue
         ib, ip = _get(base, "heading", "itae_deg_s"), _get(prop, "heading", "itae_deg_s")
         mb, mp = (_get(base, "heading", "max_abs_error_deg"),
                   _get(prop, "heading", "max_abs_error_deg"))
@@ -149,6 +154,8 @@ def _table5(metrics_doc: Mapping[str, Any], models: Sequence[str]) -> str:
                      MISSING if ri is None else f"{ri:.2f}", num(mb, 3), num(mp, 3),
                      MISSING if rm is None else f"{rm:.2f}"])
         classes.append("")
+    if scenario != TABLE5_SCENARIO:
+        return table(header, rows, [False, True, True, True, True, True, True], classes)
     note = ("<p class=\"note\">Heading error of the <code>paper-porpoising</code> runs "
             "(Sec. 4.3). Ratio = P&amp;PTSMC_2nd / PTSMC_2nd; the paper prints them as "
             "78 % and 37 % (its text says the values &quot;decreased by 78% and 37%&quot;, "
@@ -158,13 +165,86 @@ def _table5(metrics_doc: Mapping[str, Any], models: Sequence[str]) -> str:
     return table(header, rows, [False, True, True, True, True, True, True], classes) + "\n" + note
 
 
+PORPOISING_SCENARIO = "porpoising"
+PORPOISING_CLAIM_PREFIX = "porpoising-"
+
+
+def _disturbance_cell(d: Any, key: str, digits: int = 3) -> str:
+    return esc(num(_get(d, key), digits))
+
+
+def _porpoising(metrics_doc: Mapping[str, Any], runs: Runs) -> str:
+    """Section "Real porpoising": Table 5 on the porpoising scenario, its claims and the
+    heading disturbance with and without porpoising (``metrics_doc["physical_porpoising"]``)."""
+    info = metrics_doc.get("physical_porpoising")
+    if not isinstance(info, Mapping):
+        return ('<p class="note">Not run: the porpoising experiment needs the '
+                "<code>physical</code> model.</p>")
+    model = str(info.get("model", "physical"))
+    lcg, margin, freq = (info.get(k) or {} for k in ("lcg_m", "margin_per_s", "frequency_hz"))
+    window = (info.get("window_s") or [None])[0]
+    intro = (
+        "<p>The paper's Sec. 4.3 injects a pitching moment into the heading. In the "
+        f"<code>{esc(model)}</code> model porpoising is not injected: it emerges from the "
+        "planing hydrodynamics. Scenario <code>porpoising</code> puts the CG of the physical "
+        f"boat at {esc(num(_get(lcg, 'porpoising')))} m from the transom, where its linear "
+        f"heave-pitch margin at 10 kn is {esc(num(_get(margin, 'porpoising'), 3))} /s "
+        f"({esc(num(_get(freq, 'porpoising'), 3))} Hz; &gt; 0: porpoising), and runs the "
+        "paper's sine heading command. Below, Table 5 measured on this real porpoising, the "
+        "claims it gives, and how large a heading disturbance porpoising produces: the same "
+        f"runs on the same boat with the physical set's own LCG {esc(num(_get(lcg, 'stable')))}"
+        f" m (margin {esc(num(_get(margin, 'stable'), 3))} /s, no porpoising). Figures 12 and "
+        "13 draw it.</p>")
+    t5 = _table5(metrics_doc, [model], scenario=PORPOISING_SCENARIO)
+    claims = [c for c in metrics_doc.get("claims") or []
+              if isinstance(c, Mapping) and str(c.get("id", "")).startswith(
+                  PORPOISING_CLAIM_PREFIX)]
+    claim_rows = [[f"<code>{esc(c.get('id', ''))}</code>", esc(num(c.get("model"))),
+                   esc(num(c.get("paper"))), esc(num(c.get("measured"))),
+                   status_badge(c.get("status")), esc(c.get("note") or ""),
+                   "" if c.get("status") == "reproduced" else esc(c.get("depends_on") or "")]
+                  for c in claims]
+    claims_html = table(["id", "model", "paper", "measured", "status", "rule",
+                         "not reproduced? it depends on"], claim_rows,
+                        [False, False, True, True, False, False, False])
+    rows = []
+    for r in info.get("rows") or []:
+        c = str(r.get("controller", ""))
+        p, st = r.get("porpoising"), r.get("stable")
+        ds = runs.get((PORPOISING_SCENARIO, c, model))
+        regime = MISSING if ds is None else esc(str(ds.attrs.get("planing_regime", MISSING)))
+        rows.append([esc(paper_name(c)),
+                     _disturbance_cell(p, "pitch_p2p_deg"), _disturbance_cell(st, "pitch_p2p_deg"),
+                     _disturbance_cell(p, "max_abs_error_deg"),
+                     _disturbance_cell(st, "max_abs_error_deg"),
+                     _disturbance_cell(p, "rms_error_deg"), _disturbance_cell(st, "rms_error_deg"),
+                     regime])
+    lp, ls = esc(num(_get(lcg, "porpoising"))), esc(num(_get(lcg, "stable")))
+    header = ["controller", f"pitch p-p [deg], LCG {lp} m", f"pitch p-p [deg], LCG {ls} m",
+              f"max |e| [deg], LCG {lp} m", f"max |e| [deg], LCG {ls} m",
+              f"RMS e [deg], LCG {lp} m", f"RMS e [deg], LCG {ls} m", "planing regime"]
+    dist = table(header, rows, [False] + [True] * 6 + [False])
+    note = (f"<p class=\"note\">Measured for t &ge; {esc(num(window))} s (after the start-up "
+            "transient of the sine command and the growth of the limit cycle); e is the "
+            "heading error. Porpoising reaches the heading only through the mechanisms the "
+            "model contains (docs/model.md, &quot;How porpoising reaches the heading&quot;): "
+            "the trim-following thrust vector and the surge law's oscillating thrust modulate "
+            "the steering moment, and the wetted lengths modulate the hull's side force and "
+            "yaw damping. Planing regime: &quot;ok&quot; if the run stayed where the planing "
+            "formulas are evaluated as written (the run's attributes give the fractions "
+            "outside Savitsky's ranges).</p>")
+    return "\n".join([intro, t5, claims_html, "<h3>Heading disturbance of porpoising</h3>",
+                       dist, note])
+
+
 def _is_abstract(claim: Mapping[str, Any]) -> bool:
     return str(claim.get("id", "")).startswith(ABSTRACT_PREFIX)
 
 
 def _claims(metrics_doc: Mapping[str, Any], abstract: bool = False) -> str:
     claims = [c for c in metrics_doc.get("claims") or []
-              if isinstance(c, Mapping) and _is_abstract(c) == abstract]
+              if isinstance(c, Mapping) and _is_abstract(c) == abstract
+              and not str(c.get("id", "")).startswith(PORPOISING_CLAIM_PREFIX)]
     if not claims:
         return '<p class="note">No claims were checked.</p>'
     rows = [[f"<code>{esc(c.get('id', ''))}</code>", esc(num(c.get("model"))),
@@ -247,8 +327,10 @@ def _figures(figures: Sequence[Path], runs: Runs) -> str:
             model = _figure_model(path, spec.stem)
             missing = [f"{paper_name(c)} ({s})" for s, c in spec.runs
                        if (s, c, model) not in runs]
+            paper = (f"Paper: {esc(spec.paper_caption)}" if spec.paper_caption
+                     else "Not in the paper (issue 10).")
             caption = (f"<strong>Figure {spec.number}</strong> (model <code>{esc(model)}"
-                       f"</code>). Paper: {esc(spec.paper_caption)}")
+                       f"</code>). {paper}")
             if spec.note:
                 caption += f" <em>Here:</em> {esc(spec.note)}"
             if missing:
@@ -276,12 +358,15 @@ def _sensitivity(sensitivity: Sequence[Mapping[str, Any]]) -> str:
         return '<p class="note">No sensitivity study was run.</p>'
     # optional columns, shown when any row has them
     has_model = any("model" in s for s in sensitivity)
+    has_scenario = any("scenario" in s for s in sensitivity)
     has_nominal = any("nominal" in s for s in sensitivity)
-    header = (["model"] if has_model else []) + ["parameter", "value"] + (
+    header = (["model"] if has_model else []) + (["scenario"] if has_scenario else []) + [
+        "parameter", "value"] + (
         ["nominal"] if has_nominal else []) + ["ITAE ratio", "max |e| ratio"]
     rows = []
     for s in sensitivity:
         row = [esc(num(s.get("model")))] if has_model else []
+        row += [f"<code>{esc(num(s.get('scenario')))}</code>"] if has_scenario else []
         row += [esc(s.get("parameter", "")), esc(s.get("value", ""))]
         if has_nominal:
             row.append(esc(num(s.get("nominal"))))
@@ -291,8 +376,10 @@ def _sensitivity(sensitivity: Sequence[Mapping[str, Any]]) -> str:
             f"when one parameter is changed (paper: {PAPER_TABLE5['itae_ratio']:.2f} and "
             f"{PAPER_TABLE5['max_ratio']:.2f}; — where a run diverged). A parameter the "
             "controllers know exactly (t_d, x_delta) cancels in the model inversion and moves "
-            "nothing; the plant-only ones (kappa_c, D_66, K_55) show what the ratios hang on."
-            "</p>")
+            "nothing; the plant-only ones show what the ratios hang on: in <code>paper</code> "
+            "kappa_c and D_66 (the sway-yaw model's values at 10 and 25 kn, and the former "
+            "0.358 N m s completion), in <code>physical</code>, on real porpoising, the fin "
+            "area and the CG position (which sets how strongly the boat porpoises).</p>")
     numeric = [False] * (len(header) - 2) + [True, True]
     return note + "\n" + table(header, rows, numeric)
 
@@ -346,6 +433,8 @@ def render_report(runs: Runs, metrics_doc: Mapping[str, Any], figures: Sequence[
         ("table5", "Table 5: ITAE and maximum heading error under the disturbance",
          _table5(metrics_doc, models)),
         ("claims", "Paper claims", _claims(metrics_doc)),
+        ("porpoising", "Real porpoising: Table 5 in the physical model",
+         _porpoising(metrics_doc, runs)),
         ("figures", "Figures", _figures(figures, runs)),
         ("assumptions", "Assumptions", _assumptions(assumptions, docs_href)),
         ("sensitivity", "Sensitivity of Table 5", _sensitivity(sensitivity)),
