@@ -150,3 +150,74 @@ def test_diverging_heading_keeps_axes_readable(runs: dict, tmp_path: Path) -> No
     spinning = {**runs, key: ds}
     paths = make_figures(spinning, tmp_path, "paper")
     assert all(_png_ok(p) for p in paths)
+
+
+# ------------------------------------------------- the physical experiments (issue 10)
+
+
+@pytest.fixture(scope="module")
+def physical_runs() -> tuple[dict, Any]:
+    from uph.reproduce import physical_experiment
+
+    runs = {("porpoising", c, "physical"): uph.simulate("porpoising", controller=c,
+                                                         model="physical", duration=DURATION)
+            for c in ("ptsmc-2nd", "pptsmc-2nd")}
+    runs[("speed-ramp", "pptsmc-2nd", "physical")] = uph.simulate(
+        "speed-ramp", controller="pptsmc-2nd", model="physical", duration=DURATION)
+    stable = {"pptsmc-2nd": uph.simulate("porpoising", controller="pptsmc-2nd",
+                                         model="physical", duration=DURATION,
+                                         overrides={"planing.lcg": 0.448})}
+    return runs, physical_experiment(stable, 0.448)
+
+
+def test_physical_figures_written_deterministic_and_tolerant(physical_runs, tmp_path) -> None:
+    from uph.report.figures import PHYSICAL_FIGURES, figure_spec, make_physical_figures
+
+    runs, exp = physical_runs
+    a = make_physical_figures(runs, tmp_path / "a", exp)
+    b = make_physical_figures(runs, tmp_path / "b", exp)
+    assert [p.name for p in a] == ["fig12-porpoising-trim-heading-physical.png",
+                                   "fig13-speed-ramp-physical.png"]
+    for pa, pb in zip(a, b, strict=True):
+        assert _png_ok(pa) and pa.read_bytes() == pb.read_bytes(), pa.name
+    assert [figure_spec(p) for p in a] == list(PHYSICAL_FIGURES)
+    # no runs and no curve: still two (empty) figures, the report says they are not the paper's
+    empty = make_physical_figures({}, tmp_path / "empty",
+                                  type(exp)(attitude={}, stable={}, curve=None, lcg=(0.4, 0.448)))
+    assert all(_png_ok(p) for p in empty)
+    out = build_report(runs, {"runs": [], "claims": []}, a, [], [], tmp_path / "r.html")
+    text = out.read_text(encoding="utf-8")
+    assert "Figure 12" in text and "Not in the paper" in text
+    assert "not run: the porpoising experiment needs" in text.lower()
+
+
+def test_physical_experiment_reference_attitude_is_the_plants(physical_runs) -> None:
+    """Trim = reference trim + theta: at t = 0 (theta = 0) the porpoising run starts at the
+    10 kn equilibrium of its own boat (LCG 0.40 m), trimmed above the stable boat's."""
+    _, exp = physical_runs
+    p = uph.params.load("physical").replace({"planing.lcg": 0.40})
+    eq = uph.model.equilibrium(p, 10.0 * uph.units.KNOT)
+    assert exp.attitude["porpoising"][0] == pytest.approx(eq.trim, abs=1e-9)
+    assert exp.attitude["porpoising"][1] == pytest.approx(eq.cg_height, abs=1e-9)
+    assert exp.attitude["porpoising"][0] > exp.attitude["stable"][0]
+    assert exp.attitude["stable"] == exp.attitude["speed-ramp"]
+    m = np.asarray(exp.curve_porpoising["margin"])
+    kn = np.asarray(exp.curve_porpoising["speed"]) / uph.units.KNOT
+    assert m[np.argmin(abs(kn - 10.0))] > 0.0 > np.nanmax(np.asarray(exp.curve["margin"]))
+
+
+def test_heading_disturbance_of_a_known_signal() -> None:
+    """Oracle: a sine of amplitude A has max A, RMS A / sqrt(2), peak-to-peak 2 A."""
+    import xarray as xr
+
+    from uph.analysis.claims import heading_disturbance
+
+    t = np.arange(0.0, 40.0, 0.001)
+    a_e, a_th = 0.02, 0.04
+    ds = xr.Dataset({"heading_error": ("time", np.where(t >= 10.0, a_e * np.sin(np.pi * t), 1.0)),
+                     "theta": ("time", a_th * np.sin(10 * t))}, coords={"time": t})
+    d = heading_disturbance(ds, 10.0)  # the 1 rad before t = 10 s is outside the window
+    deg = uph.units.DEG
+    assert d["max_abs_error_deg"] == pytest.approx(a_e / deg, rel=1e-5)
+    assert d["rms_error_deg"] == pytest.approx(a_e / deg / np.sqrt(2.0), rel=1e-3)
+    assert d["pitch_p2p_deg"] == pytest.approx(2 * a_th / deg, rel=1e-5)

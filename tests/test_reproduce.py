@@ -129,7 +129,9 @@ def test_claims_recomputed_from_the_written_runs(reproduced):
             runs[(sc, c, m)] = ds.load()
     per_run = {k: metrics(ds) for k, ds in runs.items()}
     claims = evaluate_claims(per_run, runs, MODELS)
-    paper_claims = [c for c in doc["claims"] if not c["id"].startswith("abstract-")]
+    # the porpoising experiment's runs are metrics-only (its claims: the test below)
+    paper_claims = [c for c in doc["claims"] if not c["id"].startswith(("abstract-",
+                                                                        "porpoising-"))]
     # The files hold float32 (7 significant digits): statuses equal, numbers within 1e-5.
     assert [(c["id"], c["model"], c["status"]) for c in claims] == [
         (c["id"], c["model"], c["status"]) for c in paper_claims]
@@ -145,6 +147,7 @@ def test_run_files_are_compressed_within_40_mb(reproduced):
     out, doc = reproduced
     files = list((out / "runs").glob("*.nc"))
     total = sum(f.stat().st_size for f in files)
+    # the paper's 26 runs; the baselines' and the physical experiments' are metrics-only
     assert len(files) == 26 and total <= 40e6, total / 1e6
     with xr.open_dataset(files[0]) as ds:
         assert ds.attrs["uph_version"] == uph.__version__ and ds["time"].dtype == np.float64
@@ -401,3 +404,99 @@ def test_progress_only_on_a_terminal():
     pipe = io.StringIO()
     Progress(3, enabled=True, stream=pipe).advance()
     assert never.getvalue() == "" and pipe.getvalue() == ""
+
+
+# ------------------------------------------------------- real porpoising (issue 10)
+
+
+def test_physical_porpoising_experiment_is_in_the_output(reproduced):
+    out, doc = reproduced
+    for stem in ("fig12-porpoising-trim-heading", "fig13-speed-ramp"):
+        png = out / "figures" / f"{stem}-physical.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
+        assert not (out / "figures" / f"{stem}-paper.png").exists()
+    # metrics only by default (the 40 MB budget), like the baselines
+    assert doc["physical_porpoising"]["runs_written"] is False
+    assert not list((out / "runs").glob("porpoising__*")) and not list(
+        (out / "runs").glob("speed-ramp__*"))
+    assert {(r["scenario"], r["controller"]) for r in doc["runs"] if r["model"] == "physical"
+            } >= {("speed-ramp", "pptsmc-2nd"), *(("porpoising", c) for c in PAPER_CONTROLLERS)}
+    html = (out / "report.html").read_text()
+    assert 'id="porpoising"' in html and "Heading disturbance of porpoising" in html
+    assert "porpoising-table5-itae-ratio" in html and "fig12-porpoising-trim-heading" in html
+
+
+def test_porpoising_claims_are_the_ratios_of_the_runs(reproduced):
+    _, doc = reproduced
+    get = {r["controller"]: r for r in doc["runs"]
+           if r["scenario"] == "porpoising" and r["model"] == "physical"}
+    assert set(get) == set(PAPER_CONTROLLERS)
+    for cid, key, paper in (("porpoising-table5-itae-ratio", "itae_deg_s", 0.78),
+                            ("porpoising-table5-max-error-ratio", "max_abs_error_deg", 0.37)):
+        ratio = get["pptsmc-2nd"]["heading"][key] / get["ptsmc-2nd"]["heading"][key]
+        claim = next(c for c in doc["claims"] if c["id"] == cid)
+        assert claim["model"] == "physical" and claim["paper"] == paper
+        assert claim["measured"] == pytest.approx(ratio, rel=1e-5)
+        expected = ("reproduced" if abs(ratio - paper) <= 0.2 * paper
+                    else "partial" if ratio <= 0.95 else "not-reproduced")
+        assert claim["status"] == expected
+    assert not [c for c in doc["claims"]
+                if c["id"].startswith("porpoising-") and c["model"] == "paper"]
+
+
+def test_porpoising_moves_the_heading_and_the_stable_boat_does_not(reproduced):
+    """Issue 10 item 6: the heading disturbance real porpoising produces, against the same
+    boat at the physical set's own LCG (linearly stable at 10 kn)."""
+    _, doc = reproduced
+    info = doc["physical_porpoising"]
+    assert info["margin_per_s"]["porpoising"] > 0.0 > info["margin_per_s"]["stable"]
+    assert info["lcg_m"] == {"porpoising": 0.40, "stable": 0.448}
+    rows = {r["controller"]: r for r in info["rows"]}
+    assert set(rows) == set(PAPER_CONTROLLERS)
+    for c in ("tsmc-2nd", "ptsmc-2nd", "pptsmc-2nd"):
+        with_p, without = rows[c]["porpoising"], rows[c]["stable"]
+        assert with_p["pitch_p2p_deg"] > 1.0 > 0.1 > without["pitch_p2p_deg"], c
+        assert with_p["max_abs_error_deg"] > 10.0 * without["max_abs_error_deg"], c
+        assert 0.0 < with_p["rms_error_deg"] <= with_p["max_abs_error_deg"], c
+
+
+def _porpoising_metrics(itae_ratio, max_ratio):
+    base = {"heading": {"itae_deg_s": 100.0, "max_abs_error_deg": 2.0}}
+    prop = {"heading": {"itae_deg_s": 100.0 * itae_ratio, "max_abs_error_deg": 2.0 * max_ratio}}
+    return {("porpoising", "ptsmc-2nd", "physical"): base,
+            ("porpoising", "pptsmc-2nd", "physical"): prop}
+
+
+@pytest.mark.parametrize(("ratios", "statuses"), [
+    ((0.78, 0.37), ("reproduced", "reproduced")),
+    ((0.9, 0.5), ("partial", "partial")),
+    ((1.0, 0.30), ("not-reproduced", "reproduced")),
+])
+def test_porpoising_claim_rule(ratios, statuses):
+    claims = [c for c in evaluate_claims(_porpoising_metrics(*ratios), {}, ("physical",))
+              if c["id"].startswith("porpoising-")]
+    assert [c["status"] for c in claims] == list(statuses)
+    assert [c["measured"] for c in claims] == pytest.approx(list(ratios))
+
+
+def test_porpoising_claims_absent_or_not_run():
+    assert not [c for c in evaluate_claims({}, {}, ("physical",))
+                if c["id"].startswith("porpoising-")]
+    diverged = {("porpoising", "ptsmc-2nd", "physical"): None,
+                ("porpoising", "pptsmc-2nd", "physical"): None}
+    claims = [c for c in evaluate_claims(diverged, {}, ("physical",))
+              if c["id"].startswith("porpoising-")]
+    assert [c["status"] for c in claims] == ["not-run", "not-run"]
+
+
+def test_paper_damping_comes_from_the_sway_yaw_model():
+    """Issue 10 item 5: the paper set's D_22, D_66 are -Y_v, -N_r of the planing sway-yaw
+    model at 15 kn (scripts/paper_damping.py), not the former 1 s time constants."""
+    import runpy
+
+    script = Path(__file__).resolve().parents[1] / "scripts" / "paper_damping.py"
+    d22, d66 = runpy.run_path(str(script))["paper_damping"]()
+    p = uph.params.load("paper")
+    assert p.damping.D_22 == pytest.approx(d22, rel=1e-3)
+    assert p.damping.D_66 == pytest.approx(d66, rel=1e-3)
+    assert 5.0 < p.damping.D_66 < 25.0  # the brief's -9 to -21 N m s band, widened

@@ -62,6 +62,9 @@ porpoise: its heave and pitch sit on constant springs)."""
 SPEED_RAMP_RUN = ("speed-ramp", "pptsmc-2nd")
 """The speed-ramp experiment (scenario, controller): trim, sinkage, resistance against speed."""
 
+EXPERIMENT_SCENARIOS = (PORPOISING_SCENARIO, SPEED_RAMP_RUN[0])
+"""Scenarios of the physical experiments (their runs are metrics-only by default)."""
+
 DISTURBANCE_WINDOW_S = 20.0
 """The heading disturbance of porpoising is measured after this time [s] (the start-up
 transient of the sine command and the growth of the limit cycle are over)."""
@@ -389,7 +392,8 @@ def available_baselines(ids: Sequence[str] = BASELINES) -> tuple[str, ...]:
 def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: float = 1e-3,
               progress: bool | None = None, workers: int | None = None,
               baselines: Sequence[str] | None = None,
-              write_baseline_runs: bool = False) -> dict[str, Any]:
+              write_baseline_runs: bool = False,
+              write_experiment_runs: bool = False) -> dict[str, Any]:
     """Run everything, write the contract's files into ``out``, return metrics.json's dict.
 
     Parameters
@@ -410,6 +414,10 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     write_baseline_runs : bool
         Also write the baselines' runs to ``runs/`` (off by default: the paper's 26 runs
         keep the output within 40 MB; ``uph compare`` draws any baseline run).
+    write_experiment_runs : bool
+        Also write the runs of the physical porpoising and speed-ramp experiments to
+        ``runs/`` (off by default, for the same budget: they add about 6 MB; Figures 12 and
+        13 draw them, ``uph run porpoising --model physical`` remakes any of them).
 
     Returns
     -------
@@ -457,6 +465,8 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
         if controller in base and controller not in PAPER_CONTROLLERS and (
                 not write_baseline_runs):
             pass  # metrics only (see write_baseline_runs)
+        elif scenario in EXPERIMENT_SCENARIOS and not write_experiment_runs:
+            pass  # metrics only (see write_experiment_runs)
         else:
             path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
             write_netcdf(ds, path, single_precision=True)
@@ -478,7 +488,8 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
         figures += make_figures(runs, out / "figures", model)
     if physical:
         stable_runs = {k[1]: ds for k, (ds, _) in stable.items() if ds is not None}
-        doc["physical_porpoising"] = porpoising_summary(runs, stable_runs, stable_lcg)
+        doc["physical_porpoising"] = {**porpoising_summary(runs, stable_runs, stable_lcg),
+                                      "runs_written": bool(write_experiment_runs)}
         figures += make_physical_figures(runs, out / "figures",
                                          physical_experiment(stable_runs, stable_lcg))
     # Files of an earlier invocation that this one did not write would disagree with
