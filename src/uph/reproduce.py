@@ -90,7 +90,7 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
      "the instantaneous state and porpoising emerges (issue 10).", "paper-vs-physical"),
     ("paper model: sway and yaw damping D_22 = 88.6 N s/m, D_66 = 11.9 N m s from the "
      "planing sway-yaw model at 15 kn (LCG read as 1.47 ft); kappa_c refitted with it.",
-     "10-the-paper-sets-sway-and-yaw-damping-and-the-physical-porpoising-experiment-issue-10"),
+     "paper-damping"),
     ("Heading law (51) with three signs corrected; (62) with +c_r4|Lambda| as its proof "
      "needs.", "e-f6-heading-law"),
     ("alpha_1 = 9/23 and alpha_2 = 9/16 (swapped in Table 4, eq 48); kappa_r = 50 deg.",

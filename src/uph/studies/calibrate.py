@@ -20,7 +20,22 @@ TARGET_MAX_ERROR_DEG = 7.02
 
 
 def max_error_deg(kappa_c: float, p: Params, dt: float = 1e-3) -> float:
-    """PTSMC_2nd's max |heading error| [deg] in paper-porpoising with coupling ``kappa_c``."""
+    """PTSMC_2nd's max |heading error| [deg] in paper-porpoising with coupling ``kappa_c``.
+
+    Parameters
+    ----------
+    kappa_c : float
+        ``disturbance.heading_coupling`` [1].
+    p : Params
+        The parameter set it replaces the coupling of.
+    dt : float
+        RK4 step [s].
+
+    Returns
+    -------
+    float
+        [deg]; inf if the run diverged.
+    """
     q = p.replace({"disturbance.heading_coupling": kappa_c})
     try:
         ds = simulate("paper-porpoising", controller="ptsmc-2nd", model=q, dt=dt)
@@ -33,6 +48,19 @@ def fit_heading_coupling(target_deg: float = TARGET_MAX_ERROR_DEG, lo: float = 1
                          hi: float = 2e-2, tol: float = 1e-3, dt: float = 1e-3,
                          p: Params | None = None) -> tuple[float, float]:
     """Bisect kappa_c in [lo, hi] until the max error is within ``tol`` deg of the target.
+
+    Parameters
+    ----------
+    target_deg : float
+        PTSMC_2nd's max |e| to match [deg] (Table 5).
+    lo, hi : float
+        Bracket of kappa_c [1]; the target must lie between their errors.
+    tol : float
+        Tolerance on the max error [deg].
+    dt : float
+        RK4 step [s].
+    p : Params, optional
+        The parameter set (default: ``paper``).
 
     Returns
     -------

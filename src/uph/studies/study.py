@@ -94,7 +94,13 @@ class Distribution:
     max: float | None = None
 
     def draw(self, rng: np.random.Generator) -> float:
-        """One value."""
+        """One value.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The sample's generator.
+        """
         if self.kind == "uniform":
             return float(rng.uniform(self.a, self.b))
         if self.kind == "loguniform":
@@ -216,7 +222,13 @@ class Study:
         return -(-self.n_runs // self.chunk_size)
 
     def chunk_range(self, chunk: int) -> range:
-        """Run indices of chunk ``chunk``."""
+        """Run indices of chunk ``chunk``.
+
+        Parameters
+        ----------
+        chunk : int
+            Chunk number, 0 to ``n_chunks - 1``.
+        """
         if not 0 <= chunk < self.n_chunks:
             raise IndexError(f"chunk {chunk} out of range [0, {self.n_chunks})")
         start = chunk * self.chunk_size
@@ -225,17 +237,35 @@ class Study:
     # --------------------------------------------------------------- sampling
 
     def sample_seed(self, sample: int) -> int:
-        """The seed of sample ``sample``, from ``SeedSequence(seed, spawn_key=(sample,))``."""
+        """The seed of sample ``sample``, from ``SeedSequence(seed, spawn_key=(sample,))``.
+
+        Parameters
+        ----------
+        sample : int
+            Sample number.
+        """
         ss = np.random.SeedSequence(self.seed, spawn_key=(sample,))
         return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(1))  # fits int64
 
     def sample_values(self, sample: int) -> dict[str, float]:
-        """The ``[vary]`` values of sample ``sample`` (file units)."""
+        """The ``[vary]`` values of sample ``sample`` (file units).
+
+        Parameters
+        ----------
+        sample : int
+            Sample number.
+        """
         rng = np.random.Generator(np.random.PCG64(self.sample_seed(sample)))
         return {key: dist.draw(rng) for key, dist in self.vary}
 
     def grid_values(self, point: int) -> dict[str, GridValue]:
-        """The ``[grid]`` values of grid point ``point`` (first key slowest)."""
+        """The ``[grid]`` values of grid point ``point`` (first key slowest).
+
+        Parameters
+        ----------
+        point : int
+            Grid point number.
+        """
         out: dict[str, GridValue] = {}
         rest = point
         for key, values in reversed(self.grid):
@@ -244,7 +274,13 @@ class Study:
         return {k: out[k] for k in self.grid_keys}
 
     def run(self, index: int) -> RunSpec:
-        """What run ``index`` simulates."""
+        """What run ``index`` simulates.
+
+        Parameters
+        ----------
+        index : int
+            Run number, 0 to ``n_runs - 1``.
+        """
         if not 0 <= index < self.n_runs:
             raise IndexError(f"run {index} out of range [0, {self.n_runs})")
         n_c = len(self.controllers)
@@ -295,6 +331,11 @@ class Study:
         ``index`` itself, unless its controller does not read some varied keys: then the run
         with those ``[grid]`` keys at their first value (and sample 0 when it reads none of
         the ``[vary]`` keys and every sample is the same boat to it).
+
+        Parameters
+        ----------
+        index : int
+            Run number.
         """
         spec = self.run(index)
         unread = set(self.unread_keys.get(spec.controller, ()))
@@ -402,6 +443,11 @@ def _digest(doc: Any) -> str:
 def load_study(path: str | Path) -> Study:
     """Read, parse and validate a study file.
 
+    Parameters
+    ----------
+    path : str or Path
+        The study's TOML file.
+
     Raises
     ------
     ParameterError
@@ -418,7 +464,17 @@ def load_study(path: str | Path) -> Study:
 
 
 def loads_study(text: str, name: str = "study", where: str = "study") -> Study:
-    """Parse and validate a study from TOML text."""
+    """Parse and validate a study from TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    name : str
+        The study's name (its id's prefix).
+    where : str
+        What to call the text in error messages.
+    """
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -434,6 +490,13 @@ def parse_study(doc: dict[str, Any], name: str = "study") -> Study:
     parameters with that key at its centre and its extremes (``uniform``/``loguniform``:
     both bounds; ``normal``: the mean and ``min``/``max``, or mean -/+ 4 sd for a side
     without a clip); every grid value is checked the same way.
+
+    Parameters
+    ----------
+    doc : dict
+        The decoded TOML document.
+    name : str
+        The study's name.
     """
     unknown = [k for k in doc if k not in _TOP_LEVEL]
     if unknown:

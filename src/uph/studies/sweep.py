@@ -72,7 +72,13 @@ _CHUNKS = "chunks"
 
 
 def columns(study: Study) -> dict[str, str]:
-    """Column name -> dtype of ``runs.parquet``, in order."""
+    """Column name -> dtype of ``runs.parquet``, in order.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    """
     cols = {"study_id": "str", "run_index": "int64", "sample": "int64", "seed": "int64",
             "controller": "str"}
     for key, values in study.grid:
@@ -92,6 +98,15 @@ def run_one(study: Study, index: int, out: str | None = None) -> dict[str, Any]:
 
     With ``study.keep_trajectories`` the run is logged in full and written to
     ``out/trajectories/run-NNNNNN.nc``; otherwise only the in-loop metrics are kept.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    index : int
+        Run number.
+    out : str, optional
+        Output directory (for the trajectories).
     """
     from uph.analysis import metrics as dataset_metrics
     from uph.analysis import metrics_from_summary
@@ -153,6 +168,15 @@ def run_chunk(study: Study, chunk: int, out: str | None = None) -> pd.DataFrame:
 
     On a Dask worker, each finished run is reported as an event ``(chunk, runs done)`` on
     the topic :func:`progress_topic`, which drives the driver's progress bar.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    chunk : int
+        Chunk number.
+    out : str, optional
+        Output directory (for the trajectories).
     """
     report = _reporter(study)
     rows = []
@@ -164,7 +188,13 @@ def run_chunk(study: Study, chunk: int, out: str | None = None) -> pd.DataFrame:
 
 
 def progress_topic(study: Study) -> str:
-    """The Dask event topic a study's runs report their progress on."""
+    """The Dask event topic a study's runs report their progress on.
+
+    Parameters
+    ----------
+    study : Study
+        The study (its fingerprint names the topic).
+    """
     return f"uph-sweep-progress-{study.fingerprint}"
 
 
@@ -502,7 +532,24 @@ _Progress = Progress
 
 def cli_main(study: Path, out: Path | None = None, scheduler: str | None = None,
              workers: int | None = None) -> int:
-    """``uph sweep STUDY.toml [--out DIR] [--scheduler ADDRESS] [--workers N]``."""
+    """``uph sweep STUDY.toml [--out DIR] [--scheduler ADDRESS] [--workers N]``.
+
+    Parameters
+    ----------
+    study : Path
+        The study file.
+    out : Path, optional
+        Output directory (default ``sweeps/<study name>``).
+    scheduler : str, optional
+        Address of a Dask scheduler (default: a local cluster).
+    workers : int, optional
+        Local workers.
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     s = load_study(study)
     out = out if out is not None else Path("sweeps") / Path(study).stem
     for controller, keys in s.unread_keys.items():
