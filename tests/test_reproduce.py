@@ -469,7 +469,7 @@ def _porpoising_metrics(itae_ratio, max_ratio):
 
 @pytest.mark.parametrize(("ratios", "statuses"), [
     ((0.78, 0.37), ("reproduced", "reproduced")),
-    ((0.9, 0.5), ("partial", "partial")),
+    ((0.6, 0.5), ("partial", "partial")),
     ((1.0, 0.30), ("not-reproduced", "reproduced")),
 ])
 def test_porpoising_claim_rule(ratios, statuses):

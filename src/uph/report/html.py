@@ -113,6 +113,8 @@ def _summary(runs: Runs, metrics_doc: Mapping[str, Any], models: Sequence[str]) 
                                              *((s, c, m) for s in PAPER_SCENARIOS
                                                for c in PAPER_CONTROLLERS))]
     missing = [k for k in expected if k not in runs]
+    porp = (" and Figures 12-13 draw real porpoising and the speed ramp in the physical model"
+            if "physical_porpoising" in metrics_doc else "")
     text = (
         f"This report reproduces Section 4 of the paper with uph {esc(version)}: the step "
         f"(Sec. 4.1), sine (Sec. 4.2) and pitching-moment disturbance (Sec. 4.3) runs of the "
@@ -120,7 +122,8 @@ def _summary(runs: Runs, metrics_doc: Mapping[str, Any], models: Sequence[str]) 
         f"{esc(', '.join(models) or 'none')}. {len(runs)} run(s) were simulated. Table 5 "
         f"compares the paper's ITAE and maximum heading error under the disturbance with the "
         f"measured ones; the claims table checks the paper's statements one by one "
-        f"({esc(status_text)}); the figures redraw Figures 5-11 from the runs. "
+        f"({esc(status_text)}); the figures redraw Figures 5-11 from the runs"
+        f"{porp}. "
         f"The model assumptions the paper leaves open are listed with links to their "
         f"documentation."
     )
