@@ -378,8 +378,11 @@ def _sensitivity(sensitivity: Sequence[Mapping[str, Any]]) -> str:
     note = ("<p class=\"note\">Ratios P&amp;PTSMC_2nd / PTSMC_2nd of the Table 5 quantities "
             f"when one parameter is changed (paper: {PAPER_TABLE5['itae_ratio']:.2f} and "
             f"{PAPER_TABLE5['max_ratio']:.2f}; — where a run diverged). A parameter the "
-            "controllers know exactly (t_d, x_delta) cancels in the model inversion and moves "
-            "nothing; the plant-only ones show what the ratios hang on: in <code>paper</code> "
+            "controllers know exactly (t_d, x_delta) cancels in the model inversion while the "
+            "rudder is far from its limits and the plant has little the laws do not model; "
+            "with the yaw damping of the sway-yaw model the <code>paper</code> boat needs "
+            "about 1 deg of rudder and the unmodelled damping moment, so t_d moves its ratios "
+            "there. The plant-only ones show what the ratios hang on: in <code>paper</code> "
             "kappa_c and D_66 (the sway-yaw model's values at 10 and 25 kn, and the former "
             "0.358 N m s completion), in <code>physical</code>, on real porpoising, the fin "
             "area and the CG position (which sets how strongly the boat porpoises).</p>")
