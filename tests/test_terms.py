@@ -266,8 +266,8 @@ def test_normalised_error_is_clipped(e, rho, zeta_max):
 
 
 @PROPS
-@given(st.floats(-10.0, 10.0), st.floats(0.01, 1.0), st.floats(0.5, 0.9999),
-       st.floats(0.01, math.pi / 2 - 0.01))
+@given(st.floats(-10.0, 10.0, allow_subnormal=False),  # e/rho of a subnormal e underflows to 0
+       st.floats(0.01, 1.0), st.floats(0.5, 0.9999), st.floats(0.01, math.pi / 2 - 0.01))
 def test_funnel_transform_bounded_and_odd(e, rho, zeta_max, kappa):
     zeta = normalised_error(e, rho, zeta_max)
     lam = funnel_transform(zeta, kappa)

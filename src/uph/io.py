@@ -138,13 +138,17 @@ def write_netcdf(ds: xr.Dataset, target: str | Path, compress: bool = True,
     """
     engine = netcdf_engine()
     encoding: dict[str, dict[str, Any]] = {}
-    for name in ds.data_vars:
-        kind = ds[name].dtype.kind
+    for name, var in ds.variables.items():
+        kind = var.dtype.kind
         enc: dict[str, Any] = {}
         if compress and engine == "h5netcdf" and kind in "fiub":
             enc.update(NETCDF_COMPRESSION)
-        if single_precision and kind == "f":
-            enc["dtype"] = "float32"
+            if var.ndim and all(n > 0 for n in var.shape):
+                # one chunk per variable: HDF5's automatic chunks are small, and zlib
+                # compresses a whole run's column ~6 % better than its pieces
+                enc["chunksizes"] = tuple(var.shape)
+        if single_precision and kind == "f" and name in ds.data_vars:
+            enc["dtype"] = "float32"  # coordinates (time) stay float64
         if enc:
             encoding[str(name)] = enc
     with atomic_path(target, suffix=".nc") as tmp:
