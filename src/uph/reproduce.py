@@ -125,7 +125,8 @@ SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]]
 """The least certain completions at the ends of their plausible ranges, and the other
 readings of the paper (values in the parameter files' units; docs/model.md#sensitivity).
 ``paper``: D_66 at the sway-yaw model's values for 10, 15 and 25 kn (7.95, 11.93,
-19.9 N m s) in place of the 1 s time-constant completion 0.358 (kappa_c not refitted). ``physical`` runs on :data:`SENSITIVITY_SCENARIO`
+19.9 N m s) in place of the 1 s time-constant completion 0.358 (kappa_c not refitted).
+``physical`` runs on :data:`SENSITIVITY_SCENARIO`
 (real porpoising), where its yaw damping and pitch stiffness come from the hydrodynamics
 (``damping.D_66``, ``restoring.K_55`` do not act): the fin area and the CG position instead."""
 
