@@ -239,7 +239,12 @@ def test_rigid_body_terms_do_no_work(name, eta, nu, delta):
 
 # ------------------------------------------- physical: Savitsky-Faltinsen planing hull
 
-from uph.model.plant import MODEL_SAVITSKY, planing_regime, plant_constants  # noqa: E402
+from uph.model.plant import (  # noqa: E402
+    MODEL_SAVITSKY,
+    calm_environment,
+    planing_regime,
+    plant_constants,
+)
 from uph.sim.integrators import integrate_plant, rk4_step  # noqa: E402
 from uph.units import DEG  # noqa: E402
 
@@ -305,14 +310,14 @@ def _run(p, kn: float, seconds: float, kick_deg: float = 0.3,  # type: ignore[no
     # with the thrust fixed, porpoising's extra drag takes the boat off the plane
     n = int(seconds / dt)
     X = np.zeros((n // every + 1, 13))
-    x, scratch = x0.copy(), np.zeros((6, 18))
+    x, scratch, env = x0.copy(), np.zeros((6, 18)), calm_environment()
     for k in range(n + 1):
         if k % every == 0:
             X[k // every] = x
         if k == n:
             break
         thrust = eq.thrust + 200.0 * (kn * KNOT - math.hypot(x[6], x[8]))
-        rk4_step(x, dt, thrust, 0.0, 0.0, pc, scratch)
+        rk4_step(x, k * dt, dt, thrust, 0.0, 0.0, env, pc, scratch)
     return np.arange(len(X)) * dt * every, X, eq, pc
 
 

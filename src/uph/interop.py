@@ -38,6 +38,7 @@ from uph.model.plant import (
     N_STATE,
     NU_NAMES,
     PlantConstants,
+    calm_environment,
     derivative_into,
     plant_constants,
 )
@@ -81,6 +82,7 @@ class _Plant:
         self.pc: PlantConstants = plant_constants(p)
         self.disturbance = float(disturbance)
         self.work = np.zeros(18)
+        self.env = calm_environment()
 
     def f(self, x: np.ndarray, thrust: float, rudder_cmd: float, limit: bool = True
           ) -> np.ndarray:
@@ -90,8 +92,8 @@ class _Plant:
         out = np.zeros(N_STATE)
         if limit:
             thrust = min(max(float(thrust), pc.thrust_min), pc.thrust_max)
-        derivative_into(np.ascontiguousarray(x, dtype=float), thrust, float(rudder_cmd),
-                        self.disturbance, pc, self.work, out)
+        derivative_into(np.ascontiguousarray(x, dtype=float), 0.0, thrust, float(rudder_cmd),
+                        self.disturbance, self.env, pc, self.work, out)
         return out
 
 

@@ -195,7 +195,7 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
         self._advance = bound_overload(
             advance, self._x, 0, 0, dt, 0.0, 0.0, not self.agent_thrust, self._ctrl_every,
             self._dist, self.horizon, self._pc, self._cc, self._rc, self._cstate, w.scratch,
-            w.meas, w.ref, w.cmd, w.new_state, w.diag, w.out)
+            w.meas, w.ref, w.cmd, w.new_state, w.diag, w.out, w.env)
 
     # ------------------------------------------------------------------ options
 
@@ -321,7 +321,8 @@ class PlaningHullEnv(gymnasium.Env):  # type: ignore[type-arg]
         status, done = self._advance(self._x, self._k, self.n_sub, self.dt, thrust, rudder,
                                not self.agent_thrust, self._ctrl_every, self._dist,
                                self.horizon, self._pc, self._cc, self._rc, self._cstate,
-                               w.scratch, w.meas, w.ref, w.cmd, w.new_state, w.diag, w.out)
+                               w.scratch, w.meas, w.ref, w.cmd, w.new_state, w.diag, w.out,
+                               w.env)
         out = w.out
         self._k += done
         self._n += 1

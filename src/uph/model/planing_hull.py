@@ -230,7 +230,10 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
         s2 = h.b * L_C / h.cos_b
         # Savitsky's mean bottom velocity: uph.model.planing.mean_velocity_ratio written out
         # to reuse tau^1.1 (a test checks the two agree)
-        v_m = U * math.sqrt(1.0 - (c0 - 0.0065 * h.beta_deg * c0_06) / (lam * cos_t))
+        # (the root's argument turns negative only far outside the formulas' range, at large
+        # trims on a short wetted length, e.g. a boat thrown up by a wave: 0 there)
+        vm2 = 1.0 - (c0 - 0.0065 * h.beta_deg * c0_06) / (lam * cos_t)
+        v_m = U * math.sqrt(vm2) if vm2 > 0.0 else 0.0
         rn = v_m * lam * h.b / h.nu
         if rn < 1.0e4:
             rn = 1.0e4

@@ -74,6 +74,34 @@ MODEL_PAPER = 0
 MODEL_SAVITSKY = 1
 """PlantConstants.model: planing hydrodynamics (Savitsky 1964, Faltinsen 2005, issue 10)."""
 
+# The plant's environment input ``env`` (issue 12): one float64 vector, written by the
+# simulator at the start of every RK4 step (:mod:`uph.sim.sea`) and read by the derivative at
+# the stage time t: values at ENV_T0 plus (t - ENV_T0) times their rates. All zeros is calm
+# water (ENV_ON = 0: the derivative reads nothing else), what :func:`calm_environment` gives.
+ENV_ON = 0
+"""1.0 when any source acts (else the rest is not read)."""
+ENV_T0 = 1
+"""Time [s] the samples refer to (the step's start)."""
+ENV_CURRENT = 2
+"""(v_N, v_E) [m/s]: the current, north and east; the state's nu is water-relative."""
+ENV_WIND = 4
+"""(X, Y, K, N) [N, N, N m, N m]: the wind load in body axes, held over the step."""
+ENV_WAVES = 8
+"""1.0 when waves act."""
+ENV_POINT = 9
+"""Start of the wave samples at the two keel points (transom, fore), N_SAMPLE = 8 each:
+(zeta, d zeta/dt along the point's path, u_N, u_E) and their rates
+(:func:`uph.environment.phasor_sample`)."""
+N_POINT_SAMPLE = 8
+N_KEEL_POINTS = 2
+N_ENV = ENV_POINT + N_KEEL_POINTS * N_POINT_SAMPLE
+"""Length of the environment vector."""
+
+
+def calm_environment() -> np.ndarray:
+    """The plant's environment input for calm water with no current or wind (all zeros)."""
+    return np.zeros(N_ENV)
+
 
 class PlantConstants(NamedTuple):
     """Everything the compiled plant needs, flattened from :class:`uph.params.Params` (SI).
@@ -120,6 +148,8 @@ class PlantConstants(NamedTuple):
     fin: tuple[float, float, float, float]
     u_floor: float
     trig_ref: tuple[float, float]
+    keel_points: tuple[float, float]
+    """Body x [m] of the two points where the waves are sampled (transom, fore)."""
 
 
 def total_mass_matrix(p: Params) -> np.ndarray:
@@ -171,6 +201,9 @@ def _savitsky_constants(p: Params) -> dict:
         "A53_ref": a53, "thrust_dir": (math.cos(a0), math.sin(a0)), "thrust_arm": arm,
         "fin": (dl, p.fin.A_f, p.fin.C_La, p.fin.steers), "u_floor": p.resistance.u_blend,
         "trig_ref": (math.sin(tau_r), math.cos(tau_r)),
+        # waves are sampled at the transom and at the fore end of the reference wetted keel
+        "keel_points": (-hd.lcg, min(hd.lcg + (hd.vcg * math.cos(tau_r) - z_r)
+                                     / math.sin(tau_r), hd.L) - hd.lcg),
     }
 
 
@@ -184,7 +217,8 @@ def plant_constants(p: Params) -> PlantConstants:
         "D": _tuples(damping_vector(p.damping)), "G": _tuples(restoring_vector(p.restoring)),
         "model": MODEL_PAPER, "hd": hull_data_from(p), "tau_ref": 0.0, "z_ref": 0.0,
         "A33_ref": 0.0, "A53_ref": 0.0, "thrust_dir": (1.0, 0.0), "thrust_arm": (0.0, 0.0),
-        "fin": (0.0, 0.0, 0.0, 0.0), "u_floor": p.resistance.u_blend, "trig_ref": (0.0, 1.0)}
+        "fin": (0.0, 0.0, 0.0, 0.0), "u_floor": p.resistance.u_blend, "trig_ref": (0.0, 1.0),
+        "keel_points": (-0.5 * p.hull.L, 0.5 * p.hull.L)}
     return PlantConstants(
         m=h.m,
         r_g=(h.x_g, h.y_g, h.z_g),
@@ -248,8 +282,122 @@ def generalized_force(x: np.ndarray, thrust: float, disturbance: float, pc: Plan
 
 
 @kernel(inline="always")
-def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantConstants,
-                  out: np.ndarray) -> None:
+def wave_at_keel(t: float, env: np.ndarray, x_T: float, x_F: float, cpsi: float,
+                 spsi: float) -> tuple[float, float, float, float, float, float, float]:
+    """The water surface along the keel at stage time t, from the step's samples in ``env``.
+
+    The surface between the transom and fore keel points (body x_T, x_F) is taken as a plane:
+    zeta(x) = zeta_T + x_slope (x - x_T). Each sampled value is its step-start value plus
+    (t - t0) times its rate along the point's path; d zeta/dt along the path is held over the
+    step.
+
+    Parameters
+    ----------
+    t : float
+        Stage time [s].
+    env : ndarray, shape (N_ENV,)
+        The plant's environment input (ENV_* layout).
+    x_T, x_F : float
+        Body x of the two keel points [m] (``PlantConstants.keel_points``).
+    cpsi, spsi : float
+        cos and sin of the heading (to turn the orbital velocity into the heading frame).
+
+    Returns
+    -------
+    (zeta_c, slope, zeta_c_dot, slope_dot, u_o, v_o, v_o_x)
+        Elevation [m] at the CG (x = 0) and surface slope dzeta/dx [1] (rising forward
+        positive); their rates along the boat's path (the surface's vertical velocity at the
+        CG [m/s] and the slope's rate [1/s]); the horizontal orbital velocity at the CG in
+        the heading frame (forward, starboard) [m/s] and the starboard one's gradient along
+        the hull [1/s].
+    """
+    s = t - env[ENV_T0]
+    iT = ENV_POINT
+    iF = ENV_POINT + N_POINT_SAMPLE
+    zT = env[iT] + s * env[iT + 4]
+    zF = env[iF] + s * env[iF + 4]
+    l = x_F - x_T
+    slope = (zF - zT) / l
+    zc = zT - x_T * slope
+    dT = env[iT + 4]
+    dF = env[iF + 4]
+    slope_dot = (dF - dT) / l
+    zc_dot = dT - x_T * slope_dot
+    nT = env[iT + 2] + s * env[iT + 6]
+    eT = env[iT + 3] + s * env[iT + 7]
+    nF = env[iF + 2] + s * env[iF + 6]
+    eF = env[iF + 3] + s * env[iF + 7]
+    uT = cpsi * nT + spsi * eT
+    uF = cpsi * nF + spsi * eF
+    vT = -spsi * nT + cpsi * eT
+    vF = -spsi * nF + cpsi * eF
+    v_x = (vF - vT) / l
+    u_x = (uF - uT) / l
+    return zc, slope, zc_dot, slope_dot, uT - x_T * u_x, vT - x_T * v_x, v_x
+
+
+@kernel
+def _planing_force_waves(x: np.ndarray, t: float, thrust: float, disturbance: float,
+                         env: np.ndarray, pc: PlantConstants, out: np.ndarray) -> None:
+    """:func:`planing_force` in waves (see there); a separate kernel so the calm path stays
+    as compact as before."""
+    hd = pc.hd
+    u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
+    phi, theta = x[3], x[4]
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cpsi, spsi = math.cos(x[5]), math.sin(x[5])
+    zc, slope, zc_dot, slope_dot, u_o, v_o, v_ox = wave_at_keel(
+        t, env, pc.keel_points[0], pc.keel_points[1], cpsi, spsi)
+    ca = 1.0 / math.sqrt(1.0 + slope * slope)  # cos and sin of alpha = atan(slope)
+    sa = slope * ca
+    tau = pc.tau_ref + theta - math.atan(slope)
+    z_wl = (pc.z_ref - x[2] - zc) * ca
+    U = ct * u + st * w - u_o  # forward speed over the local water
+    ue = U if U > pc.u_floor else pc.u_floor
+    (drag, vert, mom, normal, l_p, b33, b53, a33, m33, m35,
+     m55) = planing_hydro(z_wl, tau, U, ue, hd)
+    # damping on the heave and pitch rates relative to the surface's
+    up_rate = st * u - ct * sf * v - ct * cf * w - zc_dot
+    pitch_rate = cf * q - sf * r - slope_dot * ca * ca
+    f_n = vert - b33 * up_rate + ue * hd.lcg * a33 * pitch_rate
+    mom += -b53 * up_rate - (ue * hd.lcg * hd.lcg * a33 + ue * m35) * pitch_rate
+    # surface frame -> heading frame (rotated by alpha), gravity
+    fx = -drag * ca - f_n * sa
+    fz = drag * sa - f_n * ca + hd.weight
+    bx = ct * fx - st * fz
+    bz1 = st * fx + ct * fz
+    delta = x[DELTA]
+    cd, sd = math.cos(delta), math.sin(delta)
+    tx = thrust * pc.thrust_dir[0] * cd
+    ty = -thrust * pc.thrust_dir[0] * sd
+    tz = -thrust * pc.thrust_dir[1]
+    ax, az = pc.thrust_arm
+    x_f, A_f, C_La, steers = pc.fin
+    tau_s = tau if tau > TAU_MIN else TAU_MIN
+    y_s, n_s = sway_yaw_force(U, v - v_o, r - v_ox, delta, normal, tau_s, l_p - hd.lcg, x_f,
+                              hd.beta, hd.rho, A_f, C_La, steers, pc.u_floor)
+    d_q = 0.0
+    if disturbance != 0.0 and (pc.pitch_coupling != 0.0 or pc.heading_coupling != 0.0):
+        d_q = disturbance * pitching_moment_signal(u, pc)
+    out[0] = bx + tx
+    out[1] = sf * bz1 + ty + y_s
+    out[2] = cf * bz1 + tz
+    out[3] = -az * ty
+    out[4] = mom + az * tx - ax * tz + pc.pitch_coupling * d_q
+    out[5] = ax * ty + n_s + pc.heading_coupling * (d_q - disturbance * pc.D_q0)
+    out[6] = m33
+    out[7] = -m35
+    out[8] = m55
+    out[9] = cf
+    out[10] = sf
+    out[11] = ct
+    out[12] = st
+
+
+@kernel(inline="always")
+def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
+                  env: np.ndarray, pc: PlantConstants, out: np.ndarray) -> None:
     """Write tau of MODEL_SAVITSKY into out[:6]: planing hydrodynamics, gravity, thrust.
 
     - Savitsky lift, friction and moment (:func:`uph.model.planing_hull.hull_forces_full`) at
@@ -264,8 +412,33 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
       thrust point (its r x F gives pitch, yaw and roll moments: the trim-dependent thrust
       vector);
     - hull cross-flow and fin side forces of :func:`uph.model.manoeuvring.sway_yaw_force`;
-    - k_p D_q and k_c (D_q - D_q(0)) if a set asks for the injected disturbance.
+    - k_p D_q and k_c (D_q - D_q(0)) if a set asks for the injected disturbance;
+    - with waves (``env[ENV_WAVES]``, :func:`wave_at_keel`): the Savitsky forces at the draft
+      and trim relative to the local surface (CG height above it (z_wl - zeta_c) cos alpha,
+      trim tau - alpha, alpha = atan(slope)), turned from the surface's frame into the
+      heading frame by alpha; the damping on the heave and pitch rates relative to the
+      surface's; the speed and the sway/yaw cross-flow relative to the orbital velocity
+      (u - u_o, v - v_o, r - dv_o/dx: a local current).
+
+    Parameters
+    ----------
+    x : ndarray, shape (13,)
+        Plant state (nu water-relative).
+    t : float
+        Stage time [s] (read only with waves).
+    thrust : float
+        Applied thrust [N].
+    disturbance : float
+        The scenario's pitching-moment switch (0.0 or 1.0).
+    env : ndarray, shape (N_ENV,)
+        The environment input (:func:`calm_environment` for calm water).
+    pc : PlantConstants
+    out : ndarray, shape (>= 13,)
+        tau (6), the heave-pitch added mass (3) and cos/sin of roll and pitch (4).
     """
+    if env[ENV_ON] != 0.0 and env[ENV_WAVES] != 0.0:
+        _planing_force_waves(x, t, thrust, disturbance, env, pc, out)
+        return
     hd = pc.hd
     u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
     phi, theta = x[3], x[4]
@@ -325,13 +498,39 @@ def planing_force(x: np.ndarray, thrust: float, disturbance: float, pc: PlantCon
 
 
 @kernel(inline="always")  # into rk4_step: its four stage views then need no reference counts
-def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance: float,
-                    pc: PlantConstants, work: np.ndarray, out: np.ndarray) -> None:
+def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
+                    disturbance: float, env: np.ndarray, pc: PlantConstants, work: np.ndarray,
+                    out: np.ndarray) -> None:
     """Write x_dot into ``out`` (13,), using ``work`` (>= 18,) as scratch; no allocation.
 
     (MODEL_SAVITSKY uses work[0:13]: tau, the heave-pitch added mass, roll/pitch trig.)
 
-    The composition of eqs (1)-(4), (13), (39), (43), (64)-(66) and the completions.
+    The composition of eqs (1)-(4), (13), (39), (43), (64)-(66) and the completions. With an
+    environment (``env[ENV_ON]``, issue 12; docs/model.md Sec. 6): nu is the velocity
+    relative to the water, so the kinematics add the current, eta_dot = J(eta) nu +
+    [v_N, v_E, 0, 0, 0, 0] (Fossen 2021 ch. 10.3: exact for an irrotational constant
+    current); the wind load is added to tau; the waves act through the hydrodynamics
+    (MODEL_SAVITSKY: :func:`planing_force`; MODEL_PAPER: :func:`paper_wave_force`).
+
+    Parameters
+    ----------
+    x : ndarray, shape (13,)
+        State [eta, nu, delta].
+    t : float
+        Time [s] (the environment's samples are extrapolated to it).
+    thrust : float
+        Applied thrust [N].
+    rudder_cmd : float
+        Rudder command [rad] (after the dead time).
+    disturbance : float
+        1.0 where the scenario switches the pitching-moment disturbance on, else 0.0.
+    env : ndarray, shape (N_ENV,)
+        Environment input (ENV_* layout; :func:`calm_environment` for calm water).
+    pc : PlantConstants
+    work : ndarray, shape (>= 18,)
+        Scratch.
+    out : ndarray, shape (13,)
+        x_dot.
     """
     eta = x[ETA]
     nu = x[NU]
@@ -341,7 +540,7 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
     cf = sf = st = 0.0
     ct = 1.0
     if pc.model == MODEL_SAVITSKY:
-        planing_force(x, thrust, disturbance, pc, work[0:13])  # tau, added mass, trig
+        planing_force(x, t, thrust, disturbance, env, pc, work[0:13])  # tau, added mass, trig
         m33 = pc.m + work[6]
         m35 = work[7]
         m55 = pc.I_O[1][1] + work[8]
@@ -357,6 +556,14 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
     restoring_force(eta, pc.G, force)
     for i in range(6):
         tau[i] -= force[i]
+    env_on = env[ENV_ON] != 0.0
+    if env_on:
+        tau[0] += env[ENV_WIND]
+        tau[1] += env[ENV_WIND + 1]
+        tau[3] += env[ENV_WIND + 2]
+        tau[5] += env[ENV_WIND + 3]
+        if pc.model != MODEL_SAVITSKY and env[ENV_WAVES] != 0.0:
+            paper_wave_force(x, t, env, pc, tau)
     for i in range(6):
         acc = 0.0
         for j in range(6):
@@ -370,17 +577,54 @@ def derivative_into(x: np.ndarray, thrust: float, rudder_cmd: float, disturbance
         eta_dot_trig(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]), nu, out)
     else:
         eta_dot(eta, nu, out)
+    if env_on:
+        out[0] += env[ENV_CURRENT]
+        out[1] += env[ENV_CURRENT + 1]
     out[DELTA] = rudder_rate(x[DELTA], rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)
 
 
+@kernel
+def paper_wave_force(x: np.ndarray, t: float, env: np.ndarray, pc: PlantConstants,
+                     tau: np.ndarray) -> None:
+    """Add to ``tau`` what the waves change in the paper model's completions (MODEL_PAPER).
+
+    The constant springs and dampers act on the motion relative to the local surface
+    (:func:`wave_at_keel`): heave on z + zeta_c and w + zeta_c_dot (z and w down, zeta up),
+    pitch on theta - alpha and q - alpha_dot, sway on v - v_o, yaw on r - dv_o/dx, and the
+    eq (64) resistance on u - u_o. Nothing else of the paper model sees the waves.
+
+    Parameters
+    ----------
+    x : ndarray, shape (13,)
+        State.
+    t : float
+        Stage time [s].
+    env : ndarray, shape (N_ENV,)
+        Environment input with waves.
+    pc : PlantConstants
+    tau : ndarray, shape (>= 6,)
+        Generalized force, updated in place.
+    """
+    zc, slope, zc_dot, slope_dot, u_o, v_o, v_ox = wave_at_keel(
+        t, env, pc.keel_points[0], pc.keel_points[1], math.cos(x[5]), math.sin(x[5]))
+    alpha = math.atan(slope)
+    u = x[6]
+    tau[0] += (surge_resistance(u, pc.R_1, pc.R_0, pc.u_blend)
+               - surge_resistance(u - u_o, pc.R_1, pc.R_0, pc.u_blend))
+    tau[1] += pc.D[1] * v_o
+    tau[2] -= pc.G[2] * zc + pc.D[2] * zc_dot
+    tau[4] += pc.G[4] * alpha + pc.D[4] * slope_dot / (1.0 + slope * slope)
+    tau[5] += pc.D[5] * v_ox
+
+
 def derivative(t: float, x: np.ndarray, inputs: tuple[float, float], disturbance: bool,
-               p: Params) -> np.ndarray:
+               p: Params, env: np.ndarray | None = None) -> np.ndarray:
     """The plant's state derivative x_dot = f(t, x, inputs) (convenience, allocates).
 
     Parameters
     ----------
     t : float
-        Time [s] (the plant is time-invariant; kept for the solver's signature).
+        Time [s] (read only where ``env`` has waves).
     x : array_like, shape (13,)
         State [eta, nu, delta].
     inputs : (float, float)
@@ -388,6 +632,9 @@ def derivative(t: float, x: np.ndarray, inputs: tuple[float, float], disturbance
     disturbance : bool
         Whether the pitching-moment disturbance of Sec. 4.3 acts.
     p : Params
+        The parameter set.
+    env : ndarray, shape (N_ENV,), optional
+        Environment input (ENV_* layout); calm water if omitted.
 
     Returns
     -------
@@ -396,19 +643,26 @@ def derivative(t: float, x: np.ndarray, inputs: tuple[float, float], disturbance
     pc = plant_constants(p)
     thrust = min(max(float(inputs[0]), pc.thrust_min), pc.thrust_max)
     out = np.zeros(N_STATE)
-    derivative_into(np.asarray(x, dtype=float), thrust, float(inputs[1]), float(disturbance), pc,
-                    np.zeros(18), out)
+    e = calm_environment() if env is None else np.ascontiguousarray(env, dtype=float)
+    derivative_into(np.asarray(x, dtype=float), float(t), thrust, float(inputs[1]),
+                    float(disturbance), e, pc, np.zeros(18), out)
     return out
 
 
-def planing_regime(pc: PlantConstants, states: np.ndarray) -> dict[str, float | str]:
+def planing_regime(pc: PlantConstants, states: np.ndarray,
+                   surface: tuple[np.ndarray, np.ndarray] | None = None
+                   ) -> dict[str, float | str]:
     """Whether a MODEL_SAVITSKY run stayed in the planing model's domain (run attributes).
 
     Parameters
     ----------
     pc : PlantConstants
+        The plant's constants.
     states : ndarray, shape (n, 13)
         Logged plant states.
+    surface : (ndarray, ndarray), optional
+        In waves: the logged elevation at the CG [m] and surface slope [1]; the draft and
+        trim are then those relative to the local surface, as the forces see them.
 
     Returns
     -------
@@ -427,6 +681,10 @@ def planing_regime(pc: PlantConstants, states: np.ndarray) -> dict[str, float | 
     x = np.asarray(states, dtype=float).reshape(-1, N_STATE)
     tau = pc.tau_ref + x[:, 4]
     z_wl = pc.z_ref - x[:, 2]
+    if surface is not None:
+        zeta, slope = (np.asarray(a, dtype=float).reshape(-1) for a in surface)
+        tau = tau - np.arctan(slope)
+        z_wl = (z_wl - zeta) / np.sqrt(1.0 + slope * slope)
     t = np.maximum(tau, TAU_MIN)
     L_K = hd.lcg + (hd.vcg * np.cos(t) - z_wl) / np.sin(t)
     airborne = L_K <= 0.0

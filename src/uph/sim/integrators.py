@@ -5,37 +5,59 @@ from __future__ import annotations
 import numpy as np
 
 from uph.jit import kernel
-from uph.model.plant import PlantConstants, derivative_into
+from uph.model.plant import PlantConstants, calm_environment, derivative_into
 
 
 @kernel
-def rk4_step(x: np.ndarray, dt: float, thrust: float, rudder_cmd: float, disturbance: float,
-             pc: PlantConstants, scratch: np.ndarray) -> None:
+def rk4_step(x: np.ndarray, t: float, dt: float, thrust: float, rudder_cmd: float,
+             disturbance: float, env: np.ndarray, pc: PlantConstants,
+             scratch: np.ndarray) -> None:
     """Advance the plant state ``x`` (13,) by one RK4 step of ``dt`` in place.
 
-    The inputs are held constant over the step (zero-order hold). ``scratch`` has shape
-    (6, 18): rows 0-3 take k1..k4, row 4 the stage state, row 5 the force work space.
+    The inputs are held constant over the step (zero-order hold); the stages see the times
+    t, t + dt/2 and t + dt (the environment's samples in ``env`` refer to the step's start).
+
+    Parameters
+    ----------
+    x : ndarray, shape (13,)
+        Plant state, advanced in place.
+    t : float
+        Time at the step's start [s].
+    dt : float
+        Step [s].
+    thrust, rudder_cmd : float
+        Held thrust [N] and rudder command [rad].
+    disturbance : float
+        The scenario's pitching-moment switch (0.0 or 1.0).
+    env : ndarray, shape (N_ENV,)
+        The plant's environment input (:func:`uph.model.plant.calm_environment` when calm).
+    pc : PlantConstants
+        The plant's constants.
+    scratch : ndarray, shape (6, 18)
+        Rows 0-3 take k1..k4, row 4 the stage state, row 5 the force work space.
     """
     n = x.shape[0]
     k1, k2, k3, k4 = scratch[0], scratch[1], scratch[2], scratch[3]
     xs, work = scratch[4], scratch[5]
-    derivative_into(x, thrust, rudder_cmd, disturbance, pc, work, k1)
+    derivative_into(x, t, thrust, rudder_cmd, disturbance, env, pc, work, k1)
     for i in range(n):
         xs[i] = x[i] + 0.5 * dt * k1[i]
-    derivative_into(xs[:n], thrust, rudder_cmd, disturbance, pc, work, k2)
+    th = t + 0.5 * dt
+    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, work, k2)
     for i in range(n):
         xs[i] = x[i] + 0.5 * dt * k2[i]
-    derivative_into(xs[:n], thrust, rudder_cmd, disturbance, pc, work, k3)
+    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, work, k3)
     for i in range(n):
         xs[i] = x[i] + dt * k3[i]
-    derivative_into(xs[:n], thrust, rudder_cmd, disturbance, pc, work, k4)
+    derivative_into(xs[:n], t + dt, thrust, rudder_cmd, disturbance, env, pc, work, k4)
     for i in range(n):
         x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @kernel
 def _integrate(x: np.ndarray, dt: float, n_steps: int, thrust: float, rudder_cmd: float,
-               disturbance: float, pc: PlantConstants, out: np.ndarray, every: int) -> None:
+               disturbance: float, env: np.ndarray, pc: PlantConstants, out: np.ndarray,
+               every: int) -> None:
     scratch = np.zeros((6, 18))
     j = 0
     for k in range(n_steps + 1):
@@ -44,26 +66,33 @@ def _integrate(x: np.ndarray, dt: float, n_steps: int, thrust: float, rudder_cmd
             j += 1
         if k == n_steps:
             break
-        rk4_step(x, dt, thrust, rudder_cmd, disturbance, pc, scratch)
+        rk4_step(x, k * dt, dt, thrust, rudder_cmd, disturbance, env, pc, scratch)
 
 
 def integrate_plant(x0: np.ndarray, pc: PlantConstants, dt: float, n_steps: int,
                     thrust: float = 0.0, rudder_cmd: float = 0.0, disturbance: bool = False,
-                    every: int = 1) -> np.ndarray:
+                    every: int = 1, env: np.ndarray | None = None) -> np.ndarray:
     """Integrate the open-loop plant from ``x0`` with constant inputs (RK4, step ``dt``).
 
     Parameters
     ----------
     x0 : array_like, shape (13,)
+        Initial state.
     pc : PlantConstants
         From :func:`uph.model.plant_constants`.
     dt : float
+        Step [s].
     n_steps : int
+        Steps to integrate.
     thrust, rudder_cmd : float
         Held inputs [N], [rad] (thrust is applied as given, unlimited).
     disturbance : bool
+        Whether the pitching-moment disturbance acts.
     every : int
         Keep every ``every``-th state.
+    env : ndarray, shape (N_ENV,), optional
+        A constant environment input (current and wind load; waves need the simulator's
+        per-step samples, :func:`uph.simulate`); calm if omitted.
 
     Returns
     -------
@@ -72,5 +101,6 @@ def integrate_plant(x0: np.ndarray, pc: PlantConstants, dt: float, n_steps: int,
     """
     x = np.array(x0, dtype=float)
     out = np.zeros((n_steps // every + 1, x.shape[0]))
-    _integrate(x, dt, n_steps, thrust, rudder_cmd, float(disturbance), pc, out, every)
+    e = calm_environment() if env is None else np.ascontiguousarray(env, dtype=float)
+    _integrate(x, dt, n_steps, thrust, rudder_cmd, float(disturbance), e, pc, out, every)
     return out

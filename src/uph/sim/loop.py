@@ -29,11 +29,13 @@ import numpy as np
 
 from uph.control import autopilot
 from uph.control.autopilot import ControllerConstants, wrap_angle
+from uph.environment.sensors import measure as sensor_measure
 from uph.jit import kernel
 from uph.model.plant import DELTA, N_STATE, PlantConstants, pitching_moment_signal
 from uph.model.rudder import rudder_rate
 from uph.scenarios.references import ReferenceConstants, reference_at
 from uph.sim.integrators import rk4_step
+from uph.sim.sea import Sea, sea_update, surface_at_cg
 from uph.sim.summary import accumulate
 
 STATUS_OK = 0
@@ -45,8 +47,11 @@ STATUS_BAD_COMMAND = 3
 N_MEAS = autopilot.N_MEAS
 N_REF = autopilot.N_REF
 N_CMD = autopilot.N_CMD
-N_AUX = 5
-AUX_NAMES = ("delta_rate", "thrust_cmd", "pitching_moment", "time", "heading_error")
+N_AUX = 10
+AUX_NAMES = ("delta_rate", "thrust_cmd", "pitching_moment", "time", "heading_error",
+             "psi_measured", "r_measured", "u_measured", "wave_elevation", "wave_slope")
+"""Auxiliary log columns; the last five: what the controller measured at its last tick and
+the water surface at the boat (elevation at the CG, slope along the hull)."""
 
 
 class RunSetup(NamedTuple):
@@ -130,13 +135,37 @@ def new_logs(n: int, n_diag: int) -> Logs:
 
 
 @kernel
-def measure(k: int, x: np.ndarray, rs: RunSetup, rc: ReferenceConstants, meas: np.ndarray,
-            ref: np.ndarray) -> None:
-    """Write the measurement (t, eta, nu, delta) and the reference at step ``k``."""
+def measure(k: int, x: np.ndarray, rs: RunSetup, rc: ReferenceConstants, sea: Sea,
+            meas: np.ndarray, ref: np.ndarray) -> None:
+    """Write the measurement (t, eta, nu, delta) and the reference at step ``k``.
+
+    With sensor noise (``sea.sensors``) heading, surge speed and yaw rate are the measured
+    ones of :func:`uph.environment.measure`, counter = the step index ``k`` of the tick.
+
+    Parameters
+    ----------
+    k : int
+        Step index of the tick.
+    x : ndarray, shape (13,)
+        True plant state.
+    rs : RunSetup
+        The run's scalars.
+    rc : ReferenceConstants
+        The references.
+    sea : Sea
+        The run's environment (its sensor constants).
+    meas, ref : ndarray
+        Written: measurement (N_MEAS,) and reference (N_REF,).
+    """
     t = k * rs.dt
     meas[0] = t
     for j in range(13):
         meas[1 + j] = x[j]
+    if sea.sensors != 0:
+        psi_m, r_m, u_m = sensor_measure(sea.sc, k, x[5], x[11], x[6])
+        meas[6] = psi_m
+        meas[7] = u_m
+        meas[12] = r_m
     reference_at(t, rc, ref)
 
 
@@ -157,7 +186,7 @@ def apply_command(cmd: np.ndarray, applied: np.ndarray, pc: PlantConstants) -> b
 @kernel
 def _log(i: int, t: float, x: np.ndarray, rudder_in: float, cmd: np.ndarray,
          applied: np.ndarray, ref: np.ndarray, diag: np.ndarray, disturbance: float,
-         pc: PlantConstants, log_x: np.ndarray, log_cmd: np.ndarray, log_ref: np.ndarray,
+         pc: PlantConstants, meas: np.ndarray, sea: Sea, log_x: np.ndarray, log_cmd: np.ndarray, log_ref: np.ndarray,
          log_diag: np.ndarray, log_aux: np.ndarray) -> None:
     for j in range(x.shape[0]):
         log_x[i, j] = x[j]
@@ -172,6 +201,12 @@ def _log(i: int, t: float, x: np.ndarray, rudder_in: float, cmd: np.ndarray,
     log_aux[i, 2] = disturbance * pitching_moment_signal(x[6], pc)
     log_aux[i, 3] = t
     log_aux[i, 4] = wrap_angle(ref[2] - x[5])
+    log_aux[i, 5] = meas[6]
+    log_aux[i, 6] = meas[12]
+    log_aux[i, 7] = meas[7]
+    zeta, slope = surface_at_cg(sea)
+    log_aux[i, 8] = zeta
+    log_aux[i, 9] = slope
 
 
 TICK_BUILTIN, TICK_KERNEL, TICK_PYTHON = 0, 1, 2
@@ -230,7 +265,8 @@ def _tick_python(handle: int, k: int) -> int:
 
 @kernel(nogil=True)
 def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: ReferenceConstants,
-             rs: RunSetup, w: Work, logs: Logs, accs: Accumulators) -> tuple[int, int, int]:
+             rs: RunSetup, w: Work, logs: Logs, accs: Accumulators,
+             sea: Sea) -> tuple[int, int, int]:
     """Integrate ``rs.n_steps`` steps of ``rs.dt`` from state ``x`` (modified in place).
 
     At each step k (time k dt): every ``ctrl_every`` steps and at the last, a controller
@@ -239,7 +275,30 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
     the sample (the loop's heading error wrap(psi_d - psi) and surge error u_d - u against
     the reference in force; rho from the controller's diagnostics where it has one); the
     rudder command enters the dead-time buffer and the one of ``dead_steps`` earlier drives
-    the plant; one RK4 step (none after the last).
+    the plant; one RK4 step (none after the last). The environment (``sea``,
+    :func:`uph.sim.sea.sea_update`) is sampled at the start of every step; the controller
+    reads the sensors' measurement (:func:`measure`).
+
+    Parameters
+    ----------
+    x : ndarray, shape (13,)
+        Initial state, advanced in place.
+    pc : PlantConstants
+        The plant.
+    ctrl : LoopController
+        How the controller runs.
+    rc : ReferenceConstants
+        The references.
+    rs : RunSetup
+        The run's scalars.
+    w : Work
+        Per-tick arrays.
+    logs : Logs
+        Log buffers.
+    accs : Accumulators
+        In-loop metric accumulators.
+    sea : Sea
+        The environment and sensors (:func:`uph.sim.sea.sea_of`).
 
     Returns
     -------
@@ -260,6 +319,7 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
     tick, handle = ctrl.tick, ctrl.handle
     dt, n_steps, log_every, ctrl_every = rs.dt, rs.n_steps, rs.log_every, rs.ctrl_every
     disturbance, rho_index = rs.disturbance, rs.rho_index
+    env = sea.env
     nb = buf.shape[0]
     rho_slot = max(rho_index, 0)
     n_state = state.shape[0]
@@ -269,11 +329,9 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
     n_logged = 0
     for k in range(n_steps + 1):
         t = k * dt
+        sea_update(sea, k, t, dt, x)
         if (k % ctrl_every == 0 or k == n_steps) and not (tick == TICK_PYTHON and k == 0):
-            meas[0] = t
-            for j in range(13):
-                meas[1 + j] = x[j]
-            reference_at(t, rc, ref)
+            measure(k, x, rs, rc, sea, meas, ref)
             if tick == TICK_BUILTIN:
                 autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
             elif tick == TICK_KERNEL:
@@ -289,8 +347,8 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
         buf[k % nb] = rudder
         rudder_in = buf[(k + 1) % nb]  # the command of step k - dead_steps (0 before)
         if k % log_every == 0 or k == n_steps:
-            _log(n_logged, t, x, rudder_in, cmd, applied, ref, diag, disturbance, pc, log_x,
-                 log_cmd, log_ref, log_diag, log_aux)
+            _log(n_logged, t, x, rudder_in, cmd, applied, ref, diag, disturbance, pc, meas,
+                 sea, log_x, log_cmd, log_ref, log_diag, log_aux)
             n_logged += 1
         e = wrap_angle(ref[2] - x[5])
         e_u = ref[0] - x[6]
@@ -301,7 +359,7 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
                    e_u, rho, rudder_in, thrust, pc)
         if k == n_steps:
             break
-        rk4_step(x, dt, thrust, rudder_in, disturbance, pc, scratch)
+        rk4_step(x, t, dt, thrust, rudder_in, disturbance, env, pc, scratch)
         for j in range(x.shape[0]):
             if not math.isfinite(x[j]):
                 return STATUS_NONFINITE, k + 1, n_logged

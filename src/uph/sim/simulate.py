@@ -60,6 +60,7 @@ from uph.sim.loop import (
     no_kernel,
     run_loop,
 )
+from uph.sim.sea import Sea, sea_of
 from uph.sim.summary import ACC_NAMES, new_accumulators
 from uph.units import DEG
 
@@ -184,6 +185,23 @@ class _Run:
     builtin: bool
 
 
+def environment_attrs(sea: Sea) -> dict[str, Any]:
+    """Run attributes of the environment: which sources act (``environment``: a '+'-joined
+    list of waves, current, wind, gusts, sensors; absent in calm water) and, with waves, the
+    number of components; :func:`to_dataset` adds the measured signals and the wave elevation when they
+    are present."""
+    parts = [name for name, on in (("waves", sea.waves), ("current", sea.v_n != 0.0
+             or sea.v_e != 0.0), ("wind", sea.wind), ("gusts", sea.gusts),
+             ("sensors", sea.sensors)) if on]
+    if not parts:  # calm runs keep the attributes they always had
+        return {}
+    out: dict[str, Any] = {"environment": "+".join(parts)}
+    if sea.waves:
+        out["wave_components_kept"] = int(sea.table.shape[0])
+        out["wave_Hs_kept_m"] = 4.0 * math.sqrt(0.5 * float(np.sum(sea.table[:, 0] ** 2)))
+    return out
+
+
 @dataclass
 class ResolvedController:
     """A controller ready to run: how (``kind``), the object, its label and rate."""
@@ -261,6 +279,7 @@ class _Setup:
     work: Work
     logs: Logs
     accs: Accumulators
+    sea: Sea
 
     @property
     def controller(self) -> str:
@@ -272,7 +291,7 @@ class _Setup:
     def loop_args(self) -> tuple[Any, ...]:
         """Arguments of :func:`uph.sim.loop.run_loop`."""
         return (self.x, self.pc, self.loop_ctrl, self.rc, self.rs, self.work, self.logs,
-                self.accs)
+                self.accs, self.sea)
 
 
 def _setup(scenario: str | Scenario, controller: Any, model: str | Params, dt: float,
@@ -303,9 +322,10 @@ def _setup(scenario: str | Scenario, controller: Any, model: str | Params, dt: f
     n_diag = len(ctrl.diag_names)
     x = np.zeros(N_STATE)
     x[6] = sc.u0
+    pc = plant_constants(p)
     return _Setup(sc, ctrl, model_id, p, p_design, dt, n_steps, ctrl_every, log_every, n_log,
-                  len(step_times), x, plant_constants(p), sc.reference_constants(), rs,
-                  new_work(n_diag, dead_steps), new_logs(n_log, n_diag), accs,
+                  len(step_times), x, pc, sc.reference_constants(), rs,
+                  new_work(n_diag, dead_steps), new_logs(n_log, n_diag), accs, sea_of(p, pc),
                   _loop_controller(ctrl, sc, p_design))
 
 
@@ -361,9 +381,11 @@ def _run(scenario: str | Scenario, controller: Any, model: str | Params, dt: flo
         "log_rate_hz": 1.0 / (s.log_every * dt),
         "params": json.dumps(p.to_dict(), sort_keys=True),
         "design_params": json.dumps(s.design.to_dict(), sort_keys=True),
+        **environment_attrs(s.sea),
     }
     # Whether the run stayed where the planing force model holds (logged samples; issue 10).
-    regime = planing_regime(s.pc, s.logs.x[:n])
+    regime = planing_regime(s.pc, s.logs.x[:n], (s.logs.aux[:n, 8], s.logs.aux[:n, 9])
+                            if s.sea.waves else None)
     attrs.update({k if k == "planing_regime" else f"planing_fraction_{k}": v
                   for k, v in regime.items()})
     accs = s.accs._replace(steps=s.accs.steps[: s.n_surge_steps])
@@ -485,7 +507,7 @@ def _run_python(s: _Setup) -> tuple[int, int, int]:
         ticks.state = s.ctrl.obj.initial_state()
     except Exception as exc:  # noqa: BLE001 - user code
         _controller_failed(s, 0, f"initial_state() raised {type(exc).__name__}: {exc}")
-    measure(0, s.x, s.rs, s.rc, s.work.meas, s.work.ref)
+    measure(0, s.x, s.rs, s.rc, s.sea, s.work.meas, s.work.ref)
     ticks.tick(0)  # the first tick names the diagnostics: size the logs from it
     names = ticks.names or ()
     s.ctrl.diag_names = names
@@ -559,6 +581,16 @@ def to_dataset(logs: Logs, n: int, attrs: dict, diag_names: tuple[str, ...] = au
         for name in _TERMS:
             data_vars[name] = ("time", np.ascontiguousarray(d[name]),
                                {"long_name": f"control term {name}"})
+    env = str(attrs.get("environment", "calm"))
+    if "sensors" in env.split("+"):
+        for i, (name, unit) in enumerate((("psi_measured", "rad"), ("r_measured", "rad/s"),
+                                          ("u_measured", "m/s"))):
+            data_vars[name] = ("time", np.ascontiguousarray(aux[:, 5 + i]), {
+                "units": unit, "long_name": f"{name.split('_')[0]} as the controller measured "
+                "it at its last tick"})
+    if "waves" in env.split("+"):
+        data_vars["wave_elevation"] = ("time", np.ascontiguousarray(aux[:, 8]), {
+            "units": "m", "long_name": "wave elevation at the CG (positive up)"})
     data_vars["eta"] = (("time", "dof"), np.ascontiguousarray(x[:, 0:6]),
                         {"units": "m (surge, sway, heave), rad (roll, pitch, yaw)"})
     data_vars["nu"] = (("time", "dof"), np.ascontiguousarray(x[:, 6:12]),

@@ -23,7 +23,7 @@ from uph.control import autopilot
 from uph.control.autopilot import ControllerConstants, wrap_angle
 from uph.jit import kernel
 from uph.model.kinematics import heading_rate
-from uph.model.plant import DELTA, PlantConstants
+from uph.model.plant import DELTA, PlantConstants, calm_environment
 from uph.scenarios.references import ReferenceConstants, reference_at
 from uph.sim.integrators import rk4_step
 
@@ -47,6 +47,7 @@ class Work:
 
     def __init__(self) -> None:
         self.scratch = np.zeros((6, 18))
+        self.env = calm_environment()
         self.meas = np.zeros(autopilot.N_MEAS)
         self.ref = np.zeros(autopilot.N_REF)
         self.cmd = np.zeros(autopilot.N_CMD)
@@ -88,7 +89,7 @@ def advance(x: np.ndarray, k0: int, n_sub: int, dt: float, thrust_cmd: float,
             horizon: float, pc: PlantConstants, cc: ControllerConstants,
             rc: ReferenceConstants, ctrl_state: np.ndarray, scratch: np.ndarray,
             meas: np.ndarray, ref: np.ndarray, cmd: np.ndarray, new_state: np.ndarray,
-            diag: np.ndarray, out: np.ndarray) -> tuple[int, int]:
+            diag: np.ndarray, out: np.ndarray, env: np.ndarray) -> tuple[int, int]:
     """Integrate ``n_sub`` RK4 steps of ``dt`` from global step ``k0``, commands held.
 
     The rudder command (and, unless ``surge_law``, the thrust) is the agent's, held over
@@ -122,6 +123,9 @@ def advance(x: np.ndarray, k0: int, n_sub: int, dt: float, thrust_cmd: float,
         Work arrays (:class:`Work`).
     out : ndarray (N_OUT,)
         Observation at the end (:data:`OBS_NAMES`) and the last thrust.
+    env : ndarray (N_ENV,)
+        The plant's environment input (:func:`uph.model.plant.calm_environment`: the
+        Gymnasium environments run in calm water).
 
     Returns
     -------
@@ -144,7 +148,7 @@ def advance(x: np.ndarray, k0: int, n_sub: int, dt: float, thrust_cmd: float,
             for j in range(autopilot.N_STATE):
                 ctrl_state[j] = new_state[j]
             thrust = min(max(cmd[0], pc.thrust_min), pc.thrust_max)
-        rk4_step(x, dt, thrust, rudder_cmd, disturbance, pc, scratch)
+        rk4_step(x, k * dt, dt, thrust, rudder_cmd, disturbance, env, pc, scratch)
         finite = True
         for j in range(x.shape[0]):
             if not math.isfinite(x[j]):
