@@ -108,6 +108,10 @@ class Scenario:
 _MULTI_STEP = tuple((t, kn * KNOT) for t, kn in ((0.0, 10.0), (20.0, 15.0), (40.0, 20.0),
                                                   (60.0, 25.0)))
 _SINE = (30.0 * DEG, 0.157)
+SEAWAY = (("environment.wave_Hs", 0.02), ("environment.wave_Tp", 2.0),
+          ("environment.wave_gamma", 3.3), ("environment.wave_dir", 180.0),
+          ("environment.wave_components", 32.0), ("environment.seed", 1.0))
+"""The ``seaway`` scenario's sea state (model scale)."""
 # 5 -> 25 kn over 120 s as 1-s steps of 1/6 kn (references are piecewise constant), then held
 _RAMP = tuple((float(i), (5.0 + 20.0 * i / 120.0) * KNOT) for i in range(121))
 
@@ -173,9 +177,46 @@ SCENARIOS: dict[str, Scenario] = {
             notes=("porpoising emerges from the planing hydrodynamics of planing.hydrodynamics "
                    "= 'savitsky'; the paper model has no such mode",),
         ),
+        Scenario(
+            "seaway", 1,
+            "The physical boat at 10 kn with the paper's sine heading 30 deg sin(0.157 t) in a "
+            "head sea: JONSWAP Hs 0.02 m, Tp 2.0 s, gamma 3.3 (model scale; at a Froude scale "
+            "of 1:4, an 8 m boat, Hs 0.08 m, Tp 4.0 s: sea state 1), 32 components, seed 1, "
+            "120 s (issue 12; run it with --model physical).",
+            duration_s=120.0, surge_steps=((0.0, 10.0 * KNOT),), heading_sine=_SINE,
+            u0=10.0 * KNOT, overrides=SEAWAY,
+            notes=("waves travel to 180 deg (from ahead at psi = 0)",
+                   "the physical hull's heave-pitch is barely stable at 10 kn (margin -0.03 /s): "
+                   "from Hs ~0.03 m at Tp 2 s the sea drives it to the tilt limit (docs/model.md "
+                   "Sec. 6)"),
+        ),
+        Scenario(
+            "cross-current", 1,
+            "The physical boat at 10 kn, heading 0 then the paper's sine heading from 20 s, "
+            "in a uniform 0.5 m/s current setting east (on the beam), 80 s (issue 12): the "
+            "water-relative motion is the calm run's, the track drifts 0.5 m/s east.",
+            duration_s=80.0, surge_steps=((0.0, 10.0 * KNOT),),
+            heading_steps=((0.0, 0.0), (20.0, 30.0 * DEG)), u0=10.0 * KNOT,
+            overrides=(("environment.current_speed", 0.5), ("environment.current_dir", 90.0)),
+            notes=("a heading autopilot does not see a uniform current (Galilean invariance); "
+                   "only the ground track does",),
+        ),
+        Scenario(
+            "gusty-crosswind", 1,
+            "The physical boat at 10 kn holding the paper's sine heading in an 8 m/s wind from "
+            "the east (wind_dir 270: on the starboard beam at psi = 0) with Harris gusts of "
+            "15 % RMS, 120 s (issue 12).",
+            duration_s=120.0, surge_steps=((0.0, 10.0 * KNOT),), heading_sine=_SINE,
+            u0=10.0 * KNOT,
+            overrides=(("environment.wind_speed", 8.0), ("environment.wind_dir", 270.0),
+                       ("environment.gust", 0.15), ("environment.seed", 1.0)),
+        ),
     )
 }
 """Registered scenarios. The three paper ids are a public contract."""
+
+SEA_SCENARIOS = ("seaway", "cross-current", "gusty-crosswind")
+"""The environment scenarios of issue 12 (for the physical model)."""
 
 PAPER_SCENARIOS = ("paper-step", "paper-sine", "paper-porpoising")
 
