@@ -25,6 +25,8 @@ SECTION_KEYS = {
                "logged_bytes_per_sim_s", "logged_mb_per_300s", "allocations_per_step"},
     "parallel": {"method", "workers", "runs", "duration_s", "steps_per_s_1_worker",
                  "steps_per_s_all_workers", "scaling"},
+    "environment": {"scenario", "model", "controller", "steps", "wave_components",
+                    "calm_steps_per_s", "sea_steps_per_s", "cost_ratio"},
 }
 HORIZON_KEYS = {"duration_s", "steps", "loop_s", "steps_per_s", "ns_per_step"}
 BATCH_KEYS = {"runs", "workers", "wall_s", "s_per_run", "steps_per_s"}

@@ -98,6 +98,8 @@ TARGETS = (
            "<=", 30.0),
     Target("gym_env_steps_per_s", "uph/HeadingControl-v0 env.step calls/s at 50 Hz (issue 11)",
            "steps/s", ">=", 20_000.0),
+    Target("environment_steps_per_s", "closed-loop RK4 steps/s with waves (32 components), "
+           "current, gusty wind and sensor noise (issue 12)", "steps/s", ">=", 500_000.0),
 )
 
 
@@ -119,6 +121,44 @@ QUICK = Plan(20.0, (2.0, 20.0, 200.0), 0.3, 2, 1, 1, (1, 2))
 
 
 # ------------------------------------------------------------------------------ one run
+
+
+SEA_STATE = {"environment.wave_Hs": 0.02, "environment.wave_Tp": 2.0,
+             "environment.wave_dir": 180.0, "environment.wave_components": 32,
+             "environment.current_speed": 0.3, "environment.current_dir": 90.0,
+             "environment.wind_speed": 6.0, "environment.wind_dir": 270.0,
+             "environment.gust": 0.15, "sensors.heading_noise": 0.5,
+             "sensors.yaw_rate_noise": 0.2, "sensors.speed_noise": 0.05,
+             "sensors.heading_bias": 0.5}
+"""Every source of issue 12 on, for :func:`environment` (waves with 32 components)."""
+
+
+def environment(plan: Plan) -> dict[str, Any]:
+    """Closed-loop steps/s (best of the plan's repetitions) in calm water and with every
+    environment source on (:data:`SEA_STATE`), measured alternately in the same process
+    (``pptsmc-2nd`` on :data:`SCENARIO`, :data:`MODEL`); ``cost_ratio`` = calm / sea speed.
+
+    Parameters
+    ----------
+    plan : Plan
+        Durations and repetitions.
+    """
+    from uph.sim.loop import run_loop
+    from uph.sim.simulate import _setup
+
+    best = {"calm": 0.0, "sea": 0.0}
+    steps = 0
+    for _ in range(plan.repetitions):
+        for kind, ov in (("calm", None), ("sea", SEA_STATE)):
+            s = _setup(SCENARIO, REFERENCE_CONTROLLER, MODEL, DT_S, ov, plan.duration_s,
+                       LOG_RATE_HZ)
+            t0 = time.perf_counter()
+            run_loop(*s.loop_args)
+            best[kind] = max(best[kind], s.n_steps / (time.perf_counter() - t0))
+            steps = s.n_steps
+    return {"scenario": SCENARIO, "model": MODEL, "controller": REFERENCE_CONTROLLER,
+            "steps": steps, "wave_components": 32, "calm_steps_per_s": best["calm"],
+            "sea_steps_per_s": best["sea"], "cost_ratio": best["calm"] / best["sea"]}
 
 
 def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ
@@ -533,6 +573,7 @@ def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
         "reproduce_cold_s": r["reproduce"]["cold_s"],
         "reproduce_warm_s": r["reproduce"]["warm_s"],
         "gym_env_steps_per_s": r["gym"]["env_steps_per_s"] if r.get("gym") else None,
+        "environment_steps_per_s": r["environment"]["sea_steps_per_s"],
     }
     out = []
     for t in TARGETS:
@@ -586,6 +627,8 @@ def run(quick: bool = False) -> dict[str, Any]:
     r["reproduce"] = reproduce_times(quick)
     _progress("gym environment")
     r["gym"] = gym_env(plan)
+    _progress("environment (issue 12)")
+    r["environment"] = environment(plan)
     r["targets"] = check_targets(r)
     r["all_targets_met"] = all(t["met"] is not False for t in r["targets"])
     return r
@@ -656,6 +699,10 @@ def format_table(r: dict[str, Any]) -> str:
                              f"{_n(r['gym']['env_steps_per_s'])} env steps/s "
                              f"({r['gym']['rk4_steps_per_env_step']} RK4 steps each, "
                              f"{r['gym']['episode_s']:g} s episode)"),
+        "environment    " + (f"every source on (32 wave components): "
+                             f"{_n(r['environment']['sea_steps_per_s'])} steps/s, calm "
+                             f"{_n(r['environment']['calm_steps_per_s'])} steps/s, cost "
+                             f"{r['environment']['cost_ratio']:.2f}x"),
         "",
         "targets" + (" (informative only with --quick)" if r["quick"] else ""),
     ]

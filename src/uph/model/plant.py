@@ -413,7 +413,8 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
       vector);
     - hull cross-flow and fin side forces of :func:`uph.model.manoeuvring.sway_yaw_force`;
     - k_p D_q and k_c (D_q - D_q(0)) if a set asks for the injected disturbance;
-    - with waves (``env[ENV_WAVES]``, :func:`wave_at_keel`): the Savitsky forces at the draft
+    - with waves (``env[ENV_WAVES]``; :func:`derivative_into` then calls
+      ``_planing_force_waves``, :func:`wave_at_keel`): the Savitsky forces at the draft
       and trim relative to the local surface (CG height above it (z_wl - zeta_c) cos alpha,
       trim tau - alpha, alpha = atan(slope)), turned from the surface's frame into the
       heading frame by alpha; the damping on the heave and pitch rates relative to the
@@ -425,7 +426,7 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
     x : ndarray, shape (13,)
         Plant state (nu water-relative).
     t : float
-        Stage time [s] (read only with waves).
+        Stage time [s] (read only with waves, by ``_planing_force_waves``).
     thrust : float
         Applied thrust [N].
     disturbance : float
@@ -436,9 +437,6 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
     out : ndarray, shape (>= 13,)
         tau (6), the heave-pitch added mass (3) and cos/sin of roll and pitch (4).
     """
-    if env[ENV_ON] != 0.0 and env[ENV_WAVES] != 0.0:
-        _planing_force_waves(x, t, thrust, disturbance, env, pc, out)
-        return
     hd = pc.hd
     u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
     phi, theta = x[3], x[4]
@@ -539,8 +537,12 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
     m33 = m35 = m55 = 0.0
     cf = sf = st = 0.0
     ct = 1.0
+    env_on = env[ENV_ON] != 0.0
     if pc.model == MODEL_SAVITSKY:
-        planing_force(x, t, thrust, disturbance, env, pc, work[0:13])  # tau, added mass, trig
+        if env_on and env[ENV_WAVES] != 0.0:  # out of line: the calm path stays compact
+            _planing_force_waves(x, t, thrust, disturbance, env, pc, work[0:13])
+        else:  # tau, added mass, trig
+            planing_force(x, t, thrust, disturbance, env, pc, work[0:13])
         m33 = pc.m + work[6]
         m35 = work[7]
         m55 = pc.I_O[1][1] + work[8]
@@ -556,7 +558,6 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
     restoring_force(eta, pc.G, force)
     for i in range(6):
         tau[i] -= force[i]
-    env_on = env[ENV_ON] != 0.0
     if env_on:
         tau[0] += env[ENV_WIND]
         tau[1] += env[ENV_WIND + 1]

@@ -186,7 +186,7 @@ def apply_command(cmd: np.ndarray, applied: np.ndarray, pc: PlantConstants) -> b
 @kernel
 def _log(i: int, t: float, x: np.ndarray, rudder_in: float, cmd: np.ndarray,
          applied: np.ndarray, ref: np.ndarray, diag: np.ndarray, disturbance: float,
-         pc: PlantConstants, meas: np.ndarray, sea: Sea, log_x: np.ndarray, log_cmd: np.ndarray, log_ref: np.ndarray,
+         pc: PlantConstants, meas: np.ndarray, zeta: float, slope: float, log_x: np.ndarray, log_cmd: np.ndarray, log_ref: np.ndarray,
          log_diag: np.ndarray, log_aux: np.ndarray) -> None:
     for j in range(x.shape[0]):
         log_x[i, j] = x[j]
@@ -204,7 +204,6 @@ def _log(i: int, t: float, x: np.ndarray, rudder_in: float, cmd: np.ndarray,
     log_aux[i, 5] = meas[6]
     log_aux[i, 6] = meas[12]
     log_aux[i, 7] = meas[7]
-    zeta, slope = surface_at_cg(sea)
     log_aux[i, 8] = zeta
     log_aux[i, 9] = slope
 
@@ -320,6 +319,8 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
     dt, n_steps, log_every, ctrl_every = rs.dt, rs.n_steps, rs.log_every, rs.ctrl_every
     disturbance, rho_index = rs.disturbance, rs.rho_index
     env = sea.env
+    sea_on, sensors_on, waves_on, sc = sea.on, sea.sensors, sea.waves, sea.sc
+    x_T, x_F = sea.x_T, sea.x_F
     nb = buf.shape[0]
     rho_slot = max(rho_index, 0)
     n_state = state.shape[0]
@@ -329,9 +330,18 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
     n_logged = 0
     for k in range(n_steps + 1):
         t = k * dt
-        sea_update(sea, k, t, dt, x)
+        if sea_on != 0:
+            sea_update(sea, k, t, dt, x)
         if (k % ctrl_every == 0 or k == n_steps) and not (tick == TICK_PYTHON and k == 0):
-            measure(k, x, rs, rc, sea, meas, ref)
+            meas[0] = t
+            for j in range(13):
+                meas[1 + j] = x[j]
+            if sensors_on != 0:
+                psi_m, r_m, u_m = sensor_measure(sc, k, x[5], x[11], x[6])
+                meas[6] = psi_m
+                meas[7] = u_m
+                meas[12] = r_m
+            reference_at(t, rc, ref)
             if tick == TICK_BUILTIN:
                 autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
             elif tick == TICK_KERNEL:
@@ -347,8 +357,11 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
         buf[k % nb] = rudder
         rudder_in = buf[(k + 1) % nb]  # the command of step k - dead_steps (0 before)
         if k % log_every == 0 or k == n_steps:
+            zeta = slope = 0.0
+            if waves_on != 0:
+                zeta, slope = surface_at_cg(env, x_T, x_F)
             _log(n_logged, t, x, rudder_in, cmd, applied, ref, diag, disturbance, pc, meas,
-                 sea, log_x, log_cmd, log_ref, log_diag, log_aux)
+                 zeta, slope, log_x, log_cmd, log_ref, log_diag, log_aux)
             n_logged += 1
         e = wrap_angle(ref[2] - x[5])
         e_u = ref[0] - x[6]

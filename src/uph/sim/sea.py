@@ -213,13 +213,11 @@ def sea_update(sea: Sea, k: int, t: float, dt: float, x: np.ndarray) -> None:
 
 
 @kernel
-def surface_at_cg(sea: Sea) -> tuple[float, float]:
-    """(zeta at the CG [m], surface slope along the hull [1]) from the last samples (the plane
-    through the two keel points, as :func:`uph.model.plant.wave_at_keel`)."""
-    if sea.waves == 0:
-        return 0.0, 0.0
-    env = sea.env
+def surface_at_cg(env: np.ndarray, x_T: float, x_F: float) -> tuple[float, float]:
+    """(zeta at the CG [m], surface slope along the hull [1]) from the step's samples in the
+    plant's environment vector ``env`` (the plane through the keel points at body x_T, x_F,
+    as :func:`uph.model.plant.wave_at_keel`)."""
     zT = env[ENV_POINT]
     zF = env[ENV_POINT + N_POINT_SAMPLE]
-    slope = (zF - zT) / (sea.x_F - sea.x_T)
-    return zT - sea.x_T * slope, slope
+    slope = (zF - zT) / (x_F - x_T)
+    return zT - x_T * slope, slope
