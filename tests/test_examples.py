@@ -108,3 +108,10 @@ def test_my_controller_example_runs_both_variants(capsys, monkeypatch):
     assert main(["run", "paper-step", "--controller", "my_controller:make_pd_compiled",
                  "--set", "rudder.t_d=1.8"]) == 0
     assert "paper-step / my_controller:make_pd_compiled / paper" in capsys.readouterr().out
+
+
+def test_seaway_study_example_is_valid():
+    from uph.studies.study import load_study
+
+    study = load_study(EXAMPLES / "seaway_study.toml")
+    assert study.n_runs == 1 * 3 * 4 * 3 * 2 and study.scenario == "seaway"

@@ -37,7 +37,7 @@ from uph.errors import ParameterError, SimulationDiverged
 from uph.io import write_netcdf, write_text
 from uph.params import Params
 from uph.progress import Progress
-from uph.scenarios.registry import PAPER_SCENARIOS
+from uph.scenarios.registry import PAPER_SCENARIOS, SEA_SCENARIOS
 from uph.sim.simulate import resolve_params, simulate, step_counts
 
 BASELINES = ("pid", "sta", "tsmc-2nd-dob", "adrc")
@@ -265,6 +265,61 @@ def available_baselines(ids: Sequence[str] = BASELINES) -> tuple[str, ...]:
     return tuple(i for i in ids if i in CONTROLLERS)
 
 
+SEA_MODEL = "physical"
+"""The model of the sea scenarios in the report (waves act through its planing forces)."""
+
+
+def sea_run_keys(models: Sequence[str], baselines: Sequence[str]) -> list[RunKey]:
+    """The runs of "Beyond the paper: the sea": every sea scenario with every paper
+    controller and baseline, on :data:`SEA_MODEL` if it is among ``models``.
+
+    Parameters
+    ----------
+    models : sequence of str
+        The reproduction's models.
+    baselines : sequence of str
+        The baseline controllers that run.
+    """
+    if SEA_MODEL not in models:
+        return []
+    return [(s, c, SEA_MODEL) for s in SEA_SCENARIOS for c in (*PAPER_CONTROLLERS, *baselines)]
+
+
+def sea_summary(keys: Sequence[RunKey], results: dict[RunKey, tuple[xr.Dataset | None, str]]
+                ) -> dict[str, Any]:
+    """``beyond_the_paper.sea`` of metrics.json: per sea run what the environment did.
+
+    Parameters
+    ----------
+    keys : sequence of (scenario, controller, model)
+        The sea runs (:func:`sea_run_keys`).
+    results : dict
+        :func:`run_all`'s results.
+
+    Returns
+    -------
+    dict
+        ``model``, ``scenarios`` and ``runs``: scenario, controller, status, the
+        ``environment`` attribute, ``planing_regime``, RMS heading error [deg] and the Hs
+        the plant kept [m] (``None`` without waves).
+    """
+    import numpy as np
+
+    rows = []
+    for key in keys:
+        ds, err = results.get(key, (None, "not run"))
+        row: dict[str, Any] = {"scenario": key[0], "controller": key[1], "model": key[2]}
+        if ds is None:
+            rows.append({**row, "status": "diverged", "error": err})
+            continue
+        e = np.asarray(ds["heading_error"].values)
+        rows.append({**row, "status": "ok", "environment": ds.attrs.get("environment", "calm"),
+                     "planing_regime": ds.attrs.get("planing_regime", "n/a"),
+                     "heading_rms_deg": float(np.degrees(np.sqrt(np.mean(e * e)))),
+                     "wave_Hs_kept_m": ds.attrs.get("wave_Hs_kept_m")})
+    return {"model": SEA_MODEL, "scenarios": list(SEA_SCENARIOS), "runs": rows}
+
+
 def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: float = 1e-3,
               progress: bool | None = None, workers: int | None = None,
               baselines: Sequence[str] | None = None,
@@ -306,6 +361,8 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
     keys += [(ACTUATOR_RUN[0], ACTUATOR_RUN[1], m) for m in models]
     keys += [k for k in ((s, b, m) for m in models for s in PAPER_SCENARIOS for b in base)
              if k not in keys]
+    sea_keys = sea_run_keys(models, base)
+    keys += [k for k in sea_keys if k not in keys]
     n_sens = sum(len(SENSITIVITY.get(m, ())) for m in models)
     bar = Progress(len(keys) + n_sens + 1, enabled=progress, unit="runs")
     simulate("paper-step", controller="pptsmc-2nd", duration=0.01)  # compile once, up front
@@ -324,9 +381,9 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
                              "status": "diverged", "error": err})
             continue
         runs[key] = ds
-        if controller in base and controller not in PAPER_CONTROLLERS and (
-                not write_baseline_runs):
-            pass  # metrics only (see write_baseline_runs)
+        if scenario in SEA_SCENARIOS or (controller in base and controller not in
+                                          PAPER_CONTROLLERS and not write_baseline_runs):
+            pass  # metrics only (see write_baseline_runs; the sea runs: uph run draws any)
         else:
             path = out / "runs" / f"{scenario}__{controller}__{model}.nc"
             write_netcdf(ds, path, single_precision=True)
@@ -342,7 +399,8 @@ def reproduce(out: Path, models: tuple[str, ...] = ("paper", "physical"), dt: fl
                            "sensitivity": sens,
                            "beyond_the_paper": {"hybrid": HYBRID, "baselines": list(base),
                                                 "comparators": list(ABSTRACT_COMPARATORS),
-                                                "runs_written": bool(write_baseline_runs)}}
+                                                "runs_written": bool(write_baseline_runs),
+                                                "sea": sea_summary(sea_keys, results)}}
     figures: list[Path] = []
     for model in models:
         figures += make_figures(runs, out / "figures", model)

@@ -227,6 +227,53 @@ def _beyond(metrics_doc: Mapping[str, Any]) -> str:
     return "\n".join(parts)
 
 
+SEA_COLUMNS: tuple[tuple[str, str, int], ...] = (
+    ("heading RMS error [deg]", "heading_rms_deg", 3),
+    ("max |e| [deg]", "max_abs_error_deg", 3),
+    ("rudder total variation [deg]", "total_variation_deg", 4),
+    ("RMS rudder rate [deg/s]", "rms_rate_deg_s", 3),
+)
+
+
+def _sea(metrics_doc: Mapping[str, Any]) -> str:
+    """Section "Beyond the paper: the sea": every controller in the sea scenarios (issue 12)."""
+    info = (metrics_doc.get("beyond_the_paper") or {}).get("sea") or {}
+    rows_in = list(info.get("runs") or [])
+    if not rows_in:
+        return ('<p class="note">The sea scenarios run on the <code>physical</code> model '
+                "only; it was not part of this reproduction.</p>")
+    model = str(info.get("model", "physical"))
+    by = {(str(r.get("scenario")), str(r.get("controller"))): r for r in _runs_list(metrics_doc)
+          if str(r.get("model")) == model}
+    intro = ("<p>The paper's runs are in calm water with perfect sensors. Here every "
+             "controller steers the <code>physical</code> boat (Savitsky planing forces at the "
+             "instantaneous state) in <code>seaway</code> (JONSWAP head sea, Hs 0.02 m, Tp 2 s "
+             "at model scale), <code>cross-current</code> (0.5 m/s on the beam) and "
+             "<code>gusty-crosswind</code> (8 m/s with Harris gusts); the waves act through "
+             "the relative draft and trim, the damping and the orbital velocity, not as an "
+             "injected moment (docs/model.md Sec. 6). A uniform current does not change the "
+             "water-relative motion, so its rows equal the calm run's (only the track "
+             "drifts). <em>planing regime</em>: whether the hull stayed where the force model "
+             "holds.</p>")
+    rows = []
+    for r in rows_in:
+        key = (str(r.get("scenario")), str(r.get("controller")))
+        m = by.get(key, {})
+        status = str(r.get("status", "ok"))
+        rms = r.get("heading_rms_deg")
+        rows.append([f"<code>{esc(key[0])}</code>", esc(paper_name(key[1])),
+                     esc(status) if status == "ok" else status_badge(status, r.get("error")),
+                     esc(str(r.get("planing_regime", ""))),
+                     esc(num(rms, 3)),
+                     *(esc(num(_get(m, g, k), d)) for g, k, d in (
+                         ("heading", "max_abs_error_deg", 3),
+                         ("rudder", "total_variation_deg", 4),
+                         ("rudder", "rms_rate_deg_s", 3)))])
+    return "\n".join([intro, table(["scenario", "controller", "status", "planing regime",
+                                    *(esc(h) for h, *_ in SEA_COLUMNS)], rows,
+                                   [False] * 4 + [True] * len(SEA_COLUMNS))])
+
+
 def _figure_model(path: Path, stem: str) -> str:
     name = path.name
     return name[len(stem) + 1:-len(".png")] if name.startswith(stem + "-") else ""
@@ -350,6 +397,7 @@ def render_report(runs: Runs, metrics_doc: Mapping[str, Any], figures: Sequence[
         ("assumptions", "Assumptions", _assumptions(assumptions, docs_href)),
         ("sensitivity", "Sensitivity of Table 5", _sensitivity(sensitivity)),
         ("beyond", "Beyond the paper: conventional controllers", _beyond(metrics_doc)),
+        ("sea", "Beyond the paper: the sea", _sea(metrics_doc)),
         ("runs", "Per-run metrics", _run_metrics(metrics_doc)),
     ]
     nav = "<nav>" + "".join(f'<a href="#{sid}">{esc(title.split(":")[0])}</a>'

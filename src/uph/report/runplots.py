@@ -77,6 +77,10 @@ def _draw(axes: Sequence[Axes], runs: Mapping[str, Any], palette: Mapping[str, s
         style = {"color": palette[label], "label": label,
                  "linestyle": LINESTYLES[i % len(LINESTYLES)]}
         ax_h.plot(t, _core(ds, "psi") / DEG, **style)
+        psi_m = _values(ds, "psi_measured")  # sensor noise and bias (issue 12)
+        if psi_m is not None:
+            ax_h.plot(t, psi_m / DEG, color=palette[label], linewidth=0.6, alpha=0.6,
+                      label=f"{label}: measured")
         ax_e.plot(t, _heading_error(ds) / DEG, **style)
         delta = _values(ds, "delta")
         if delta is not None:
@@ -127,6 +131,9 @@ def compare_figure(runs: Mapping[str, Any], title: str) -> Figure:
 def plot_run(ds: Any, title: str | None = None) -> Figure:
     """One run: heading and reference, error, rudder, surge, and the x–y path of the boat.
 
+    With sensor noise the measured heading is drawn beside the true one; with waves a panel
+    shows the wave elevation at the boat.
+
     Parameters
     ----------
     ds : xarray.Dataset
@@ -144,13 +151,26 @@ def plot_run(ds: Any, title: str | None = None) -> Figure:
     label = paper_name(attrs.get("controller", "run"))
     title = title or " / ".join(str(attrs.get(k, "?")) for k in ("scenario", "controller",
                                                                  "model"))
+    zeta = _values(ds, "wave_elevation")  # waves (issue 12): the sea at the boat
     with matplotlib.style.context("default"), matplotlib.rc_context(_RC):
-        fig = _figure(5, 13.0)
-        grid = fig.add_gridspec(6, 1, height_ratios=[1, 1, 1, 1, 0.15, 2.2])
+        if zeta is None:
+            fig = _figure(5, 13.0)
+            grid = fig.add_gridspec(6, 1, height_ratios=[1, 1, 1, 1, 0.15, 2.2])
+        else:
+            fig = _figure(6, 15.0)
+            grid = fig.add_gridspec(7, 1, height_ratios=[1, 1, 1, 1, 1, 0.15, 2.2])
         axes = [fig.add_subplot(grid[0, 0])]
         axes += [fig.add_subplot(grid[i, 0], sharex=axes[0]) for i in (1, 2, 3)]
         _draw(axes, {label: ds}, colours([label]))
-        ax_xy = fig.add_subplot(grid[5, 0])
+        if zeta is not None:
+            ax_w = fig.add_subplot(grid[4, 0], sharex=axes[0])
+            ax_w.plot(np.asarray(ds["time"].values, dtype=np.float64), zeta * 100.0,
+                      color="tab:blue", linewidth=0.8)
+            ax_w.set_ylabel("ζ [cm]")
+            ax_w.set_title("wave elevation at the boat (CG, positive up)", loc="left")
+            axes[-1].set_xlabel("")
+            ax_w.set_xlabel("time [s]")
+        ax_xy = fig.add_subplot(grid[-1, 0])
         eta = _values(ds, "eta")
         if eta is not None and eta.ndim == 2 and eta.shape[1] >= 2:
             x, y = eta[:, 0], eta[:, 1]

@@ -469,7 +469,7 @@ def parse_study(doc: dict[str, Any], name: str = "study") -> Study:
     if not isinstance(keep, bool):
         raise ParameterError(f"keep_trajectories = {keep!r}: expected true or false")
 
-    base = load(model)
+    base = sc.params(load(model))  # the scenario's configuration, as the runs see it
     step_counts(sc.duration_s if duration is None else duration, dt, base.controller.rate_hz,
                 1.0)  # names dt or duration when either is out of range
 
