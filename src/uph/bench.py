@@ -123,13 +123,12 @@ QUICK = Plan(20.0, (2.0, 20.0, 200.0), 0.3, 2, 1, 1, (1, 2))
 # ------------------------------------------------------------------------------ one run
 
 
-SEA_STATE = {"environment.wave_Hs": 0.02, "environment.wave_Tp": 2.0,
-             "environment.wave_dir": 180.0, "environment.wave_components": 32,
-             "environment.current_speed": 0.3, "environment.current_dir": 90.0,
-             "environment.wind_speed": 6.0, "environment.wind_dir": 270.0,
-             "environment.gust": 0.15, "sensors.heading_noise": 0.5,
-             "sensors.yaw_rate_noise": 0.2, "sensors.speed_noise": 0.05,
-             "sensors.heading_bias": 0.5}
+SEA_STATE: dict[str, float | str] = {
+    "environment.wave_Hs": 0.02, "environment.wave_Tp": 2.0, "environment.wave_dir": 180.0,
+    "environment.wave_components": 32, "environment.current_speed": 0.3,
+    "environment.current_dir": 90.0, "environment.wind_speed": 6.0,
+    "environment.wind_dir": 270.0, "environment.gust": 0.15, "sensors.heading_noise": 0.5,
+    "sensors.yaw_rate_noise": 0.2, "sensors.speed_noise": 0.05, "sensors.heading_bias": 0.5}
 """Every source of issue 12 on, for :func:`environment` (waves with 32 components)."""
 
 

@@ -316,12 +316,12 @@ def wave_at_keel(t: float, env: np.ndarray, x_T: float, x_F: float, cpsi: float,
     iF = ENV_POINT + N_POINT_SAMPLE
     zT = env[iT] + s * env[iT + 4]
     zF = env[iF] + s * env[iF + 4]
-    l = x_F - x_T
-    slope = (zF - zT) / l
+    length = x_F - x_T
+    slope = (zF - zT) / length
     zc = zT - x_T * slope
     dT = env[iT + 4]
     dF = env[iF + 4]
-    slope_dot = (dF - dT) / l
+    slope_dot = (dF - dT) / length
     zc_dot = dT - x_T * slope_dot
     nT = env[iT + 2] + s * env[iT + 6]
     eT = env[iT + 3] + s * env[iT + 7]
@@ -331,8 +331,8 @@ def wave_at_keel(t: float, env: np.ndarray, x_T: float, x_F: float, cpsi: float,
     uF = cpsi * nF + spsi * eF
     vT = -spsi * nT + cpsi * eT
     vF = -spsi * nF + cpsi * eF
-    v_x = (vF - vT) / l
-    u_x = (uF - uT) / l
+    v_x = (vF - vT) / length
+    u_x = (uF - uT) / length
     return zc, slope, zc_dot, slope_dot, uT - x_T * u_x, vT - x_T * v_x, v_x
 
 

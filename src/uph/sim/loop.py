@@ -186,8 +186,9 @@ def apply_command(cmd: np.ndarray, applied: np.ndarray, pc: PlantConstants) -> b
 @kernel
 def _log(i: int, t: float, x: np.ndarray, rudder_in: float, cmd: np.ndarray,
          applied: np.ndarray, ref: np.ndarray, diag: np.ndarray, disturbance: float,
-         pc: PlantConstants, meas: np.ndarray, zeta: float, slope: float, log_x: np.ndarray, log_cmd: np.ndarray, log_ref: np.ndarray,
-         log_diag: np.ndarray, log_aux: np.ndarray) -> None:
+         pc: PlantConstants, meas: np.ndarray, zeta: float, slope: float,
+         log_x: np.ndarray, log_cmd: np.ndarray, log_ref: np.ndarray, log_diag: np.ndarray,
+         log_aux: np.ndarray) -> None:
     for j in range(x.shape[0]):
         log_x[i, j] = x[j]
     log_cmd[i, 0] = applied[0]

@@ -28,10 +28,21 @@ import numpy as np
 
 from uph.environment.current import current_body, current_ned
 from uph.environment.sensors import SensorConstants, sensor_constants
-from uph.environment.waves import K, RESYNC_STEPS, phasor_reset, phasor_sample, phasor_step, \
-    wave_components
-from uph.environment.wind import WindConstants, WindGeometry, gust_components, \
-    wind_constants, wind_load
+from uph.environment.waves import (
+    RESYNC_STEPS,
+    K,
+    phasor_reset,
+    phasor_sample,
+    phasor_step,
+    wave_components,
+)
+from uph.environment.wind import (
+    WindConstants,
+    WindGeometry,
+    gust_components,
+    wind_constants,
+    wind_load,
+)
 from uph.jit import kernel
 from uph.model.plant import (
     ENV_CURRENT,

@@ -186,10 +186,18 @@ class _Run:
 
 
 def environment_attrs(sea: Sea) -> dict[str, Any]:
-    """Run attributes of the environment: which sources act (``environment``: a '+'-joined
-    list of waves, current, wind, gusts, sensors; absent in calm water) and, with waves, the
-    number of components; :func:`to_dataset` adds the measured signals and the wave elevation when they
-    are present."""
+    """Run attributes of the environment (empty in calm water).
+
+    ``environment``: the sources that act, '+'-joined from waves, current, wind, gusts,
+    sensors; with waves ``wave_components_kept`` and ``wave_Hs_kept_m`` (what the plant keeps
+    of the sea, :func:`uph.sim.sea.hull_filtered`). :func:`to_dataset` adds the measured
+    signals and the wave elevation when they are present.
+
+    Parameters
+    ----------
+    sea : Sea
+        The run's environment.
+    """
     parts = [name for name, on in (("waves", sea.waves), ("current", sea.v_n != 0.0
              or sea.v_e != 0.0), ("wind", sea.wind), ("gusts", sea.gusts),
              ("sensors", sea.sensors)) if on]
