@@ -51,6 +51,11 @@ def hash32(x: np.uint64) -> np.uint64:
     """Wellons' lowbias32 integer hash of the low 32 bits of x (bijective on 32 bits).
 
     Products stay below 2^64, so the arithmetic is exact in uint64 both compiled and in Python.
+
+    Parameters
+    ----------
+    x : np.uint64
+        The integer to hash (its low 32 bits are used).
     """
     x = x & _M32
     x = x ^ (x >> _S16)
@@ -63,7 +68,17 @@ def hash32(x: np.uint64) -> np.uint64:
 
 @kernel
 def counter_bits(seed: int, source: int, counter: int) -> np.uint64:
-    """32 random bits from (seed, source, counter), each a non-negative integer < 2^63."""
+    """32 random bits from (seed, source, counter), each a non-negative integer < 2^63.
+
+    Parameters
+    ----------
+    seed : int
+        Integer seed.
+    source : int
+        Source id.
+    counter : int
+        Counter.
+    """
     s = np.uint64(seed)
     c = np.uint64(counter)
     h = hash32(s ^ _KEY)
@@ -76,7 +91,17 @@ def counter_bits(seed: int, source: int, counter: int) -> np.uint64:
 @kernel
 def standard_normal(seed: int, source: int, tick: int) -> float:
     """A standard normal number from (seed, source, tick): Box-Muller on the uniforms of the
-    counters 2 tick and 2 tick + 1 (u1 in (0, 1], so the logarithm is finite)."""
+    counters 2 tick and 2 tick + 1 (u1 in (0, 1], so the logarithm is finite).
+
+    Parameters
+    ----------
+    seed : int
+        Integer seed.
+    source : int
+        Source id.
+    tick : int
+        Control tick (counter).
+    """
     c = np.uint64(tick) * _TWO
     u1 = (float(counter_bits(seed, source, c)) + 1.0) * _INV32
     u2 = float(counter_bits(seed, source, c + _ONE)) * _INV32
@@ -94,7 +119,13 @@ class SensorConstants(NamedTuple):
 
 
 def sensor_constants(p: Params) -> SensorConstants:
-    """The sensor kernel's constants from ``p.sensors``."""
+    """The sensor kernel's constants from ``p.sensors``.
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    """
     s = p.sensors
     return SensorConstants(int(s.seed), s.heading_noise, s.yaw_rate_noise, s.speed_noise,
                            s.heading_bias)
@@ -105,7 +136,21 @@ def measure(c: SensorConstants, tick: int, psi: float, r: float,
             u: float) -> tuple[float, float, float]:
     """(psi_m, r_m, u_m): heading [rad], yaw rate [rad/s] and speed [m/s] as measured at
     control tick ``tick`` (see the module text). With every sigma and the bias zero it returns
-    (psi, r, u) exactly."""
+    (psi, r, u) exactly.
+
+    Parameters
+    ----------
+    c : SensorConstants
+        The kernel's constants.
+    tick : int
+        Control tick (counter).
+    psi : float
+        Heading [rad].
+    r : float
+        Yaw rate [rad/s].
+    u : float
+        Surge speed [m/s].
+    """
     psi_m = psi
     if c.heading_bias != 0.0:
         psi_m = psi_m + c.heading_bias
@@ -122,14 +167,38 @@ def measure(c: SensorConstants, tick: int, psi: float, r: float,
 
 @kernel
 def normal_series(seed: int, source: int, first: int, out: np.ndarray) -> None:
-    """out[j] = n(seed, source, first + j): a source's noise over consecutive ticks."""
+    """out[j] = n(seed, source, first + j): a source's noise over consecutive ticks.
+
+    Parameters
+    ----------
+    seed : int
+        Integer seed.
+    source : int
+        Source id.
+    first : int
+        First tick.
+    out : ndarray
+        Output array, written in place.
+    """
     for j in range(out.shape[0]):
         out[j] = standard_normal(seed, source, first + j)
 
 
 def noise(p: Params, source: int, ticks: int, first: int = 0) -> np.ndarray:
     """The standard normal sequence of ``source`` for ticks first ... first + ticks - 1 under
-    ``sensors.seed`` (multiply by the sigma to get the noise)."""
+    ``sensors.seed`` (multiply by the sigma to get the noise).
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    source : int
+        Source id.
+    ticks : int
+        Number of ticks.
+    first : int
+        First tick.
+    """
     out = np.empty(ticks)
     normal_series(int(p.sensors.seed), source, first, out)
     return out

@@ -89,7 +89,15 @@ def jonswap(omega: np.ndarray | float, Hs: float, Tp: float, gamma: float) -> np
 
 
 def bin_edges(Tp: float, n: int) -> np.ndarray:
-    """The n + 1 edges [rad/s] of n equal frequency bins over :data:`BAND` times omega_0."""
+    """The n + 1 edges [rad/s] of n equal frequency bins over :data:`BAND` times omega_0.
+
+    Parameters
+    ----------
+    Tp : float
+        Peak period [s].
+    n : int
+        Count.
+    """
     w0 = 2.0 * math.pi / Tp
     return np.linspace(BAND[0] * w0, BAND[1] * w0, n + 1)
 
@@ -98,6 +106,15 @@ def bin_integrals(spectrum, edges: np.ndarray, nodes: int = 48) -> np.ndarray:  
     """Integral of ``spectrum`` over each bin [edges[i], edges[i+1]] (Gauss-Legendre).
 
     With 48 nodes per bin the quadrature error on a JONSWAP bin is below 1e-12 relative.
+
+    Parameters
+    ----------
+    spectrum
+        Callable S(omega).
+    edges : ndarray
+        Bin edges [rad/s].
+    nodes : int
+        Gauss-Legendre nodes per bin.
     """
     x, wts = np.polynomial.legendre.leggauss(nodes)
     lo, hi = edges[:-1, None], edges[1:, None]
@@ -108,7 +125,21 @@ def bin_integrals(spectrum, edges: np.ndarray, nodes: int = 48) -> np.ndarray:  
 def make_table(amplitude, omega, direction, phase, g: float) -> np.ndarray:  # type: ignore[no-untyped-def]
     """A component table (N, 6) from amplitudes [m], frequencies [rad/s], directions
     (travelling to, clockwise from north) [rad] and phases [rad]; k = omega^2 / g (deep
-    water). ``g = inf`` gives k = 0 (a time-only signal, as the gusts)."""
+    water). ``g = inf`` gives k = 0 (a time-only signal, as the gusts).
+
+    Parameters
+    ----------
+    amplitude
+        Amplitudes [m].
+    omega
+        Frequencies [rad/s].
+    direction
+        Directions [rad] (going to).
+    phase
+        Phases [rad].
+    g : float
+        Gravity [m/s^2].
+    """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     n = omega.size
     table = np.empty((n, N_COLUMNS))
@@ -132,6 +163,11 @@ def wave_components(p: Params) -> np.ndarray:
     when the table is built, never at run time; they depend on the seed and N only (not on
     Hs, Tp or gamma), so changing Hs scales the same sea. Long-crested: every component
     travels to ``wave_dir``. Calm (``wave_Hs = 0``) gives an empty (0, 6) table.
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
     """
     env = p.environment
     if env.wave_Hs == 0.0:
@@ -158,6 +194,19 @@ def wave_sum(table: np.ndarray, t: float, x: float, y: float,
 
         zeta = sum a cos theta,  zeta_t = -sum a omega sin theta,
         (u_N, u_E) = sum a omega exp(-k depth) cos theta (cos mu, sin mu)
+
+    Parameters
+    ----------
+    table : ndarray
+        Component table (columns A, OMEGA, K, COS_MU, SIN_MU, PHASE).
+    t : float
+        Time [s].
+    x : float
+        Position north [m].
+    y : float
+        Position east [m].
+    depth : float
+        Depth below the surface [m].
     """
     zeta = 0.0
     zeta_t = 0.0
@@ -183,6 +232,19 @@ def wave_series(table: np.ndarray, t: np.ndarray, x: np.ndarray, y: np.ndarray,
     """Direct sum along a path: ``out[j] = (zeta, zeta_t, u_N, u_E)`` at (t[j], x[j], y[j]).
 
     ``out`` has shape (len(t), 4).
+
+    Parameters
+    ----------
+    table : ndarray
+        Component table (columns A, OMEGA, K, COS_MU, SIN_MU, PHASE).
+    t : ndarray
+        Times [s].
+    x : ndarray
+        Positions north [m], one per time.
+    y : ndarray
+        Positions east [m], one per time.
+    out : ndarray
+        Output array, written in place.
     """
     for j in range(t.shape[0]):
         z, zt, un, ue = wave_sum(table, t[j], x[j], y[j], 0.0)
@@ -196,7 +258,23 @@ def wave_series(table: np.ndarray, t: np.ndarray, x: np.ndarray, y: np.ndarray,
 def phasor_reset(table: np.ndarray, P: np.ndarray, j: int, t: float, x: float,
                  y: float) -> None:
     """Set the phasors of sample point ``j`` exactly: P[j, i] = a_i (cos theta_i, sin theta_i)
-    at time t and earth-fixed position (x, y)."""
+    at time t and earth-fixed position (x, y).
+
+    Parameters
+    ----------
+    table : ndarray
+        Component table (columns A, OMEGA, K, COS_MU, SIN_MU, PHASE).
+    P : ndarray
+        Phasors, shape (n_points, N, 2).
+    j : int
+        Index of the sample point.
+    t : float
+        Time [s].
+    x : float
+        Position north [m].
+    y : float
+        Position east [m].
+    """
     for i in range(table.shape[0]):
         a = table[i, A]
         th = (table[i, OMEGA] * t - table[i, K] * (x * table[i, COS_MU] + y * table[i, SIN_MU])
@@ -229,6 +307,21 @@ def phasor_step(table: np.ndarray, P: np.ndarray, j: int, h: float, dx: float,
     d theta_i = omega_i h - k_i (dx cos mu_i + dy sin mu_i); cos and sin of it by their Taylor
     series through the 8th/9th power (error < 3e-13 for |d theta| <= 0.25), by math.cos/sin
     beyond. Exact in theta: the result depends only on the end point, not on the path.
+
+    Parameters
+    ----------
+    table : ndarray
+        Component table (columns A, OMEGA, K, COS_MU, SIN_MU, PHASE).
+    P : ndarray
+        Phasors, shape (n_points, N, 2).
+    j : int
+        Index of the sample point.
+    h : float
+        Time step [s].
+    dx : float
+        Displacement north [m].
+    dy : float
+        Displacement east [m].
     """
     for i in range(table.shape[0]):
         d = table[i, OMEGA] * h - table[i, K] * (dx * table[i, COS_MU] + dy * table[i, SIN_MU])
@@ -250,6 +343,21 @@ def phasor_sample(table: np.ndarray, P: np.ndarray, j: int, vx: float, vy: float
     vy sin mu_i). ``out[4]`` = d zeta/dt along the path is the surface's vertical velocity the
     hull sees (what relative-draft rates need). Inside an RK4 step of length h the plant may
     use value + tau * rate (tau in [0, h]); its error is about sum a_i (Omega_i tau)^2 / 2.
+
+    Parameters
+    ----------
+    table : ndarray
+        Component table (columns A, OMEGA, K, COS_MU, SIN_MU, PHASE).
+    P : ndarray
+        Phasors, shape (n_points, N, 2).
+    j : int
+        Index of the sample point.
+    vx : float
+        Velocity north [m/s].
+    vy : float
+        Velocity east [m/s].
+    out : ndarray
+        Output array, written in place.
     """
     zeta = 0.0
     zeta_t = 0.0
@@ -295,6 +403,17 @@ def wave_elevation(p: Params, t, x: float = 0.0, y: float = 0.0) -> np.ndarray: 
     >>> p = uph.params.load("paper", {"environment.wave_Hs": 0.1, "environment.wave_Tp": 2.0})
     >>> uph.environment.wave_elevation(p, [0.0, 0.5]).shape
     (2,)
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    t : array_like
+        Times [s].
+    x : float
+        Position north [m].
+    y : float
+        Position east [m].
     """
     return wave_kinematics(p, t, x, y)[..., ZETA]
 
@@ -307,6 +426,15 @@ def wave_kinematics(p: Params, t, x=0.0, y=0.0) -> np.ndarray:  # type: ignore[n
     the water-relative position (x - v_N t, y - v_E t), so a current changes nothing but a
     Galilean shift (brief Sec. 2). u_N, u_E are the orbital velocities, relative to the
     current; zeta_t is d zeta/dt at a point moving with the current.
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    t : array_like
+        Times [s].
+    x, y : float or array_like
+        Earth-fixed position north, east [m] (broadcast to t's shape).
     """
     tt = np.asarray(t, dtype=float)
     flat = np.ascontiguousarray(tt.reshape(-1))

@@ -101,7 +101,15 @@ class WindConstants(NamedTuple):
 
 
 def wind_constants(p: Params, geometry: WindGeometry = SMALL_OPEN_BOAT) -> WindConstants:
-    """The wind kernel's constants from ``p.environment`` and the boat's ``geometry``."""
+    """The wind kernel's constants from ``p.environment`` and the boat's ``geometry``.
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    geometry : WindGeometry
+        The boat's above-water geometry.
+    """
     env = p.environment
     return WindConstants(env.wind_speed, env.wind_dir, RHO_AIR, *geometry, *SPEED_BOAT)
 
@@ -111,7 +119,33 @@ def blendermann(gamma: float, A_F: float, A_L: float, L_oa: float, s_L: float, s
                 CD_t: float, CD_lAF_bow: float, CD_lAF_stern: float, delta: float,
                 kappa: float) -> tuple[float, float, float, float]:
     """Blendermann (1994) wind coefficients (C_X, C_Y, C_K, C_N) at the relative-wind angle
-    gamma [rad] in (-pi, pi] (0 = from ahead, -pi/2 = from starboard); see the module text."""
+    gamma [rad] in (-pi, pi] (0 = from ahead, -pi/2 = from starboard); see the module text.
+
+    Parameters
+    ----------
+    gamma : float
+        Relative-wind angle [rad].
+    A_F : float
+        Frontal area [m^2].
+    A_L : float
+        Lateral area [m^2].
+    L_oa : float
+        Length overall [m].
+    s_L : float
+        Lateral centroid forward of midships [m].
+    s_H : float
+        Lateral centroid above the waterline [m].
+    CD_t : float
+        Blendermann's transverse drag coefficient.
+    CD_lAF_bow : float
+        Longitudinal drag coefficient, wind from ahead.
+    CD_lAF_stern : float
+        Longitudinal drag coefficient, wind from astern.
+    delta : float
+        Rudder (steering) angle [rad].
+    kappa : float
+        Blendermann's roll factor.
+    """
     g = abs(gamma)
     cdl_af = CD_lAF_bow if g <= 0.5 * math.pi else CD_lAF_stern
     cdl = cdl_af * A_F / A_L
@@ -129,7 +163,21 @@ def blendermann(gamma: float, A_F: float, A_L: float, L_oa: float, s_L: float, s
 def relative_wind(u: float, v: float, psi: float, V_w: float,
                   beta_w: float) -> tuple[float, float, float, float]:
     """(u_rw, v_rw, V_rw, gamma_rw): the boat's velocity relative to the air in body axes
-    [m/s], its speed and the relative-wind angle [rad] (Fossen 2021, ch. 10.1)."""
+    [m/s], its speed and the relative-wind angle [rad] (Fossen 2021, ch. 10.1).
+
+    Parameters
+    ----------
+    u : float
+        Surge speed [m/s].
+    v : float
+        Sway velocity [m/s].
+    psi : float
+        Heading [rad].
+    V_w : float
+        Wind speed [m/s].
+    beta_w : float
+        Wind direction (going to) [rad].
+    """
     u_rw = u - V_w * math.cos(beta_w - psi)
     v_rw = v - V_w * math.sin(beta_w - psi)
     return u_rw, v_rw, math.hypot(u_rw, v_rw), -math.atan2(v_rw, u_rw)
@@ -137,7 +185,17 @@ def relative_wind(u: float, v: float, psi: float, V_w: float,
 
 @kernel
 def air_load(c: WindConstants, u_rw: float, v_rw: float) -> tuple[float, float, float, float]:
-    """(X, Y, K, N) [N, N, N m, N m] of air moving past at the relative velocity (u_rw, v_rw)."""
+    """(X, Y, K, N) [N, N, N m, N m] of air moving past at the relative velocity (u_rw, v_rw).
+
+    Parameters
+    ----------
+    c : WindConstants
+        The kernel's constants.
+    u_rw : float
+        Relative wind, surge [m/s].
+    v_rw : float
+        Relative wind, sway [m/s].
+    """
     V2 = u_rw * u_rw + v_rw * v_rw
     if V2 == 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -177,14 +235,32 @@ def wind_load(c: WindConstants, u: float, v: float, psi: float,
 
 def harris_shape(f: np.ndarray | float, V: float) -> np.ndarray:
     """Shape of the Harris (1971) gust spectrum, (L/V) (2 + (L f / V)^2)^(-5/6), L = 1800 m
-    [s] (its level 4 kappa V^2 is set by ``environment.gust`` instead)."""
+    [s] (its level 4 kappa V^2 is set by ``environment.gust`` instead).
+
+    Parameters
+    ----------
+    f : ndarray | float
+        Frequency [Hz].
+    V : float
+        Wind speed [m/s].
+    """
     x = HARRIS_L * np.asarray(f, dtype=float) / V
     return np.asarray((HARRIS_L / V) * (2.0 + x * x) ** (-5.0 / 6.0))
 
 
 def gust_spectrum(f: np.ndarray | float, V: float, intensity: float) -> np.ndarray:
     """Target one-sided gust spectrum S(f) [m^2/s^2/Hz] over :data:`GUST_BAND_HZ`: the Harris
-    shape scaled so that its integral over the band is (intensity V)^2 (zero outside)."""
+    shape scaled so that its integral over the band is (intensity V)^2 (zero outside).
+
+    Parameters
+    ----------
+    f : ndarray | float
+        Frequency [Hz].
+    V : float
+        Wind speed [m/s].
+    intensity : float
+        Gust RMS over the mean wind speed [1].
+    """
     f = np.asarray(f, dtype=float)
     lo, hi = GUST_BAND_HZ
     total = bin_integrals(lambda x: harris_shape(x, V), np.geomspace(lo, hi, 65)).sum()
@@ -200,7 +276,13 @@ def gust_edges() -> np.ndarray:
 def gust_components(p: Params) -> np.ndarray:
     """The seeded gust table (N, 6) of ``p.environment`` (k = 0, frequencies in rad/s); an
     empty (0, 6) table for steady wind (``gust = 0``) or no wind. The draws depend on the seed
-    only, not on the wind speed or the gust level."""
+    only, not on the wind speed or the gust level.
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    """
     env = p.environment
     if env.gust == 0.0 or env.wind_speed == 0.0:
         return np.empty((0, 6))
@@ -215,7 +297,15 @@ def gust_components(p: Params) -> np.ndarray:
 
 
 def gust_series(p: Params, t) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """Gust speed g(t) [m/s] (the wind speed is wind_speed + g) at times t [s]."""
+    """Gust speed g(t) [m/s] (the wind speed is wind_speed + g) at times t [s].
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    t : array_like
+        Times [s].
+    """
     tt = np.ascontiguousarray(np.asarray(t, dtype=float).reshape(-1))
     out = np.empty((tt.size, 4))
     zeros = np.zeros_like(tt)

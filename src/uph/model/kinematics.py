@@ -93,7 +93,27 @@ def eta_dot(eta: np.ndarray, nu: np.ndarray, out: np.ndarray) -> None:
 @kernel(inline="always")
 def eta_dot_trig(cf: float, sf: float, ct: float, st: float, cp: float, sp: float,
                  nu: np.ndarray, out: np.ndarray) -> None:
-    """:func:`eta_dot` with cos/sin of roll, pitch and yaw given (a caller that has them)."""
+    """:func:`eta_dot` with cos/sin of roll, pitch and yaw given (a caller that has them).
+
+    Parameters
+    ----------
+    cf : float
+        cos(phi).
+    sf : float
+        sin(phi).
+    ct : float
+        cos(theta).
+    st : float
+        sin(theta).
+    cp : float
+        cos(psi).
+    sp : float
+        sin(psi).
+    nu : ndarray
+        Body velocities (6,).
+    out : ndarray
+        Output array, written in place.
+    """
     u, v, w, p, q, r = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
     out[0] = cp * ct * u + (-sp * cf + cp * st * sf) * v + (sp * sf + cp * cf * st) * w
     out[1] = sp * ct * u + (cp * cf + sf * st * sp) * v + (-cp * sf + st * sp * cf) * w
@@ -105,5 +125,17 @@ def eta_dot_trig(cf: float, sf: float, ct: float, st: float, cp: float, sp: floa
 
 @kernel
 def heading_rate(phi: float, theta: float, q: float, r: float) -> float:
-    """psi_dot = (q sin phi + r cos phi) / cos theta, the third row of J2 (eq 1, E-A7)."""
+    """psi_dot = (q sin phi + r cos phi) / cos theta, the third row of J2 (eq 1, E-A7).
+
+    Parameters
+    ----------
+    phi : float
+        Roll angle [rad].
+    theta : float
+        Pitch angle [rad].
+    q : float
+        Pitch rate [rad/s].
+    r : float
+        Yaw rate [rad/s].
+    """
     return (q * math.sin(phi) + r * math.cos(phi)) / math.cos(theta)

@@ -112,19 +112,39 @@ class SwayYaw:
         return float(t[1]), float(t[0])
 
     def steady_yaw_rate(self, delta: float) -> float:
-        """Steady yaw rate [rad/s] at steering angle ``delta`` [rad] (linear)."""
+        """Steady yaw rate [rad/s] at steering angle ``delta`` [rad] (linear).
+
+        Parameters
+        ----------
+        delta : float
+            Rudder (steering) angle [rad].
+        """
         b = np.array([self.Y_delta / self.m_22, self.N_delta / self.m_66]) * delta
         return float(np.linalg.solve(self.A, -b)[1])
 
     def turning_radius(self, delta: float) -> float:
-        """Steady turning radius U / |r| [m] at steering angle ``delta`` [rad] (linear)."""
+        """Steady turning radius U / |r| [m] at steering angle ``delta`` [rad] (linear).
+
+        Parameters
+        ----------
+        delta : float
+            Rudder (steering) angle [rad].
+        """
         return abs(self.speed / self.steady_yaw_rate(delta))
 
 
 def sway_yaw_derivatives(p: Params, u: float) -> SwayYaw:
     """The linear sway-yaw model of :func:`sway_yaw_force` plus thrust vectoring at the
     planing equilibrium of speed ``u`` [m/s] (trim, normal force, centre of pressure and
-    thrust from :func:`uph.model.equilibrium`)."""
+    thrust from :func:`uph.model.equilibrium`).
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    u : float
+        Surge speed [m/s].
+    """
     h = hull_data_from(p)
     eq = equilibrium_of(h, u)
     _, _, _, normal, l_p = hull_forces_full(eq.cg_height, eq.trim, u, h)

@@ -92,6 +92,11 @@ def zmax_ratio(beta: float) -> float:
     """z_max/(V t) for deadrise ``beta`` [rad]: Faltinsen (2005) Table 8.3, linear interpolation.
 
     Outside the table's 4-40 deg the end values are used.
+
+    Parameters
+    ----------
+    beta : float
+        Deadrise [rad].
     """
     return float(np.interp(beta / DEG, _ZMAX_BETA_DEG, _ZMAX))
 
@@ -101,6 +106,11 @@ def wedge_constant(beta: float) -> float:
 
     K = (pi / sin(beta) * Gamma(1.5 - beta/pi) / (Gamma(1 - beta/pi)^2 Gamma(0.5 + beta/pi))
     - 1) / tan(beta), deadrise ``beta`` [rad] in (0, pi/2).
+
+    Parameters
+    ----------
+    beta : float
+        Deadrise [rad].
     """
     r = beta / math.pi
     ratio = math.gamma(1.5 - r) / (math.gamma(1.0 - r) ** 2 * math.gamma(0.5 + r))
@@ -114,6 +124,37 @@ def hull_data(weight: float, b: float, beta: float, lcg: float, vcg: float, *, m
     """Build :class:`HullData` from plain numbers (a boat that is not a uph parameter set).
 
     ``v_T`` defaults to ``vcg`` (thrust through the CG height).
+
+    Parameters
+    ----------
+    weight : float
+        Weight [N].
+    b : float
+        Beam [m].
+    beta : float
+        Deadrise [rad].
+    lcg : float
+        LCG forward of the transom [m].
+    vcg : float
+        VCG above the keel [m].
+    m : float
+        Mass [kg].
+    I_y : float
+        Pitch inertia [kg m^2].
+    epsilon : float
+        Thrust inclination to the keel [rad].
+    l_T : float
+        Thrust point forward of the transom [m].
+    v_T : float | None
+        Thrust point above the keel [m].
+    L : float
+        Hull length [m].
+    rho : float
+        Water density [kg/m^3].
+    g : float
+        Gravity [m/s^2].
+    nu : float
+        Body velocities (6,).
     """
     z_max, K, tan_b = zmax_ratio(beta), wedge_constant(beta), math.tan(beta)
     return HullData(m=m, weight=weight, I_y=I_y, b=b, beta=beta, lcg=lcg, vcg=vcg,
@@ -124,7 +165,13 @@ def hull_data(weight: float, b: float, beta: float, lcg: float, vcg: float, *, m
 
 
 def hull_data_from(p: Params) -> HullData:
-    """:class:`HullData` of a parameter set (``hull.*``, ``planing.*``, ``thrust.l_T/v_T``)."""
+    """:class:`HullData` of a parameter set (``hull.*``, ``planing.*``, ``thrust.l_T/v_T``).
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    """
     h, pl = p.hull, p.planing
     return hull_data(h.m * pl.g, pl.b, pl.beta, pl.lcg, pl.vcg, m=h.m, I_y=h.I_y,
                      epsilon=pl.epsilon, l_T=p.thrust.l_T, v_T=p.thrust.v_T, L=h.L, rho=pl.rho,
@@ -180,6 +227,19 @@ def planing_hydro(z_wl: float, tau: float, U: float, U_d: float,
     at the hull length removes the restoring force and the hull sinks); runs that get
     there are reported by
     :func:`uph.model.plant.planing_regime`.
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    U : float
+        Forward speed [m/s].
+    U_d : float
+        Speed of the damping terms [m/s].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
     """
     if tau < TAU_MIN:
         tau = TAU_MIN
@@ -191,7 +251,25 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
                      U_d: float, h: HullData) -> tuple[float, float, float, float, float, float,
                                                        float, float, float, float, float]:
     """:func:`planing_hydro` with sin(tau), cos(tau) given (the plant has them from the
-    pitch angle); ``tau`` >= TAU_MIN."""
+    pitch angle); ``tau`` >= TAU_MIN.
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    sin_t : float
+        sin(tau).
+    cos_t : float
+        cos(tau).
+    U : float
+        Forward speed [m/s].
+    U_d : float
+        Speed of the damping terms [m/s].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
+    """
     L_K = h.lcg + (h.vcg * cos_t - z_wl) / sin_t
     if L_K <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
@@ -260,7 +338,19 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
 def hull_forces_full(z_wl: float, tau: float, U: float,
                      h: HullData) -> tuple[float, float, float, float, float]:
     """:func:`hull_forces` plus the lift's normal force [N] and its centre of pressure l_p
-    [m forward of the transom]."""
+    [m forward of the transom].
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    U : float
+        Forward speed [m/s].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
+    """
     r = planing_hydro(z_wl, tau, U, U, h)
     return r[0], r[1], r[2], r[3], r[4]
 
@@ -283,6 +373,17 @@ def hull_forces(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, 
     wet-chine rectangle, over cos(beta)), acting at the height l_f above the keel of the
     bottom's centroid. The 1/C_v^2 (buoyancy) term is written as 0.0055 lambda^2.5 rho g b^3/2
     so the force stays finite at rest; a hull out of the water (L_K = 0) gets none.
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    U : float
+        Forward speed [m/s].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
     """
     drag, vert, moment, _, _ = hull_forces_full(z_wl, tau, U, h)
     return drag, vert, moment
@@ -295,6 +396,15 @@ def thrust_forces(thrust: float, tau: float, h: HullData) -> tuple[float, float,
 
     M_T = T cos(eps) (vcg - v_T) - T sin(eps) (lcg - l_T), Savitsky (1964) eq (19)'s thrust
     term with the lever arms written from the thrust point.
+
+    Parameters
+    ----------
+    thrust : float
+        Thrust [N].
+    tau : float
+        Trim [rad].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
     """
     a = h.epsilon + tau
     moment = thrust * (math.cos(h.epsilon) * (h.vcg - h.v_T)
@@ -305,7 +415,21 @@ def thrust_forces(thrust: float, tau: float, h: HullData) -> tuple[float, float,
 @kernel
 def heave_pitch_load(z_wl: float, tau: float, U: float, thrust: float,
                      h: HullData) -> tuple[float, float, float]:
-    """Net (forward force [N], up force [N], bow-up moment [N m]) of hull, thrust and gravity."""
+    """Net (forward force [N], up force [N], bow-up moment [N m]) of hull, thrust and gravity.
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    U : float
+        Forward speed [m/s].
+    thrust : float
+        Thrust [N].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
+    """
     drag, vert, mom = hull_forces(z_wl, tau, U, h)
     tx, tz, tm = thrust_forces(thrust, tau, h)
     return tx - drag, vert + tz - h.weight, mom + tm
@@ -321,6 +445,15 @@ def added_mass(z_wl: float, tau: float, h: HullData) -> tuple[float, float, floa
     d = (b / 2) tan(beta). x_G = L_K - lcg is the CG's distance aft of the intersection;
     the lever of a strip is x_G - xi (positive forward of the CG), so A_35 = sum a x,
     A_55 = sum a x^2.
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
     """
     if tau < TAU_MIN:
         tau = TAU_MIN
@@ -336,6 +469,19 @@ def added_mass_of_lengths(L_K: float, L_C: float, x_s: float, tau: float,
 
     The strip sum stops at the bow: a keel longer than ``h.L`` (bow immersed) has its
     forward excess dropped, so the added inertia stays that of the hull.
+
+    Parameters
+    ----------
+    L_K : float
+        Wetted keel length [m].
+    L_C : float
+        Wetted chine length [m].
+    x_s : float
+        Length of the dry-chine region [m].
+    tau : float
+        Trim [rad].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
     """
     if L_K <= 0.0:
         return 0.0, 0.0, 0.0
@@ -375,6 +521,17 @@ def damping(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, floa
     with C_L0 = 0.012 lambda^0.5 tau^1.1 (tau in degrees; its derivative per radian),
     dC_Lb/dtau = dC_L0/dtau (1 - 0.0039 beta C_L0^-0.4) and the transom's 2-D added mass
     a_33 = rho K d^2, d = (b/2) tan(beta) with wet chines, else (1 + z_max) tau L_K.
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    U : float
+        Forward speed [m/s].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
     """
     b33, b53, a33 = damping_parts(z_wl, tau, U, h)
     a33_total = added_mass(z_wl, tau, h)[0]
@@ -383,7 +540,19 @@ def damping(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, floa
 
 @kernel
 def damping_parts(z_wl: float, tau: float, U: float, h: HullData) -> tuple[float, float, float]:
-    """(B_33, B_53, a_33 of the transom strip) of :func:`damping`, without the added mass."""
+    """(B_33, B_53, a_33 of the transom strip) of :func:`damping`, without the added mass.
+
+    Parameters
+    ----------
+    z_wl : float
+        CG height above the water [m].
+    tau : float
+        Trim [rad].
+    U : float
+        Forward speed [m/s].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
+    """
     r = planing_hydro(z_wl, tau, U, U, h)
     return r[5], r[6], r[7]
 
@@ -428,6 +597,15 @@ def solve_equilibrium(U: float, h: HullData, L_max: float) -> tuple[float, float
     The heave balance is solved for the keel length at each trim; the trim is the first
     bow-up to bow-down change of sign of the pitch moment from 0.1 deg up to 30 deg (the
     statically stable root), refined by bisection. nan where there is none.
+
+    Parameters
+    ----------
+    U : float
+        Forward speed [m/s].
+    h : HullData
+        Hull data (:func:`hull_data_from`).
+    L_max : float
+        Longest wetted keel allowed [m].
     """
     step = 0.05 * DEG
     t_prev = TAU_MIN
@@ -489,7 +667,17 @@ class Equilibrium:
 
 
 def equilibrium_of(h: HullData, u: float, *, keys: str = "the hull") -> Equilibrium:
-    """:func:`equilibrium` for plain :class:`HullData`; ``keys`` names them in errors."""
+    """:func:`equilibrium` for plain :class:`HullData`; ``keys`` names them in errors.
+
+    Parameters
+    ----------
+    h : HullData
+        Hull data (:func:`hull_data_from`).
+    u : float
+        Surge speed [m/s].
+    keys : str
+        Keys named in an error.
+    """
     u = float(u)
     kn = u / KNOT
     if not (0.0 < h.lcg < h.L):
@@ -523,6 +711,13 @@ def equilibrium(p: Params, u: float) -> Equilibrium:
     Thrust (at ``thrust.l_T``, ``thrust.v_T``, angle ``planing.epsilon``) balances the
     resistance; heave force and pitch moment about the CG vanish (Savitsky 1964).
 
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    u : float
+        Surge speed [m/s].
+
     Raises
     ------
     ParameterError
@@ -547,7 +742,17 @@ def _load(z: float, tau: float, U: float, T: float, h: HullData,
 
 def matrices_of(h: HullData, eq: Equilibrium,
                 thrust: str = "fixed") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(M, B, C) at an equilibrium of :class:`HullData` (see :func:`heave_pitch_matrices`)."""
+    """(M, B, C) at an equilibrium of :class:`HullData` (see :func:`heave_pitch_matrices`).
+
+    Parameters
+    ----------
+    h : HullData
+        Hull data (:func:`hull_data_from`).
+    eq : Equilibrium
+        An equilibrium.
+    thrust : str
+        Thrust [N].
+    """
     if thrust not in ("fixed", "balanced"):
         raise ParameterError(f"thrust must be 'fixed' or 'balanced', got {thrust!r}")
     balanced = thrust == "balanced"
@@ -577,13 +782,32 @@ def heave_pitch_matrices(p: Params, u: float,
     (``thrust="fixed"``, the simulator's physics) or re-balanced to the drag at each attitude
     (``thrust="balanced"``, openplaning's ``get_restoring_matrix``; with a thrust angle
     epsilon != 0 the two C differ by a few per cent).
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    u : float
+        Surge speed [m/s].
+    thrust : str
+        Thrust [N].
     """
     h = hull_data_from(p)
     return matrices_of(h, equilibrium_of(h, u, keys=_KEYS), thrust)
 
 
 def eigen_margin(M: np.ndarray, B: np.ndarray, C: np.ndarray) -> tuple[float, float]:
-    """(largest real part [1/s], its frequency [Hz]) of M x'' + B x' + C x = 0."""
+    """(largest real part [1/s], its frequency [Hz]) of M x'' + B x' + C x = 0.
+
+    Parameters
+    ----------
+    M : ndarray
+        Mass matrix.
+    B : ndarray
+        Damping matrix.
+    C : ndarray
+        Stiffness matrix.
+    """
     n = len(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)],
                   [-np.linalg.solve(M, C), -np.linalg.solve(M, B)]])
@@ -598,6 +822,13 @@ def porpoising_margin(p: Params, u: float) -> tuple[float, float]:
 
     The eigenvalue test of openplaning's ``check_porpoising``, but on the least stable
     eigenvalue (openplaning's settling time reads ``eigVals[0]``).
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    u : float
+        Surge speed [m/s].
     """
     return eigen_margin(*heave_pitch_matrices(p, u))
 

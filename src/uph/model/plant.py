@@ -153,7 +153,13 @@ class PlantConstants(NamedTuple):
 
 
 def total_mass_matrix(p: Params) -> np.ndarray:
-    """M = M_RB + M_A, the matrix the plant inverts (rigid body eq (3) plus added mass)."""
+    """M = M_RB + M_A, the matrix the plant inverts (rigid body eq (3) plus added mass).
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    """
     return mass_matrix(p.hull) + added_mass_matrix(p.added_mass)
 
 
@@ -208,7 +214,13 @@ def _savitsky_constants(p: Params) -> dict:
 
 
 def plant_constants(p: Params) -> PlantConstants:
-    """Flatten a parameter set into the compiled plant's constants (M^-1 precomputed)."""
+    """Flatten a parameter set into the compiled plant's constants (M^-1 precomputed).
+
+    Parameters
+    ----------
+    p : Params
+        The parameter set.
+    """
     h, pl = p.hull, p.planing
     trim = trim_moment(h.m * pl.g, pl.tau, pl.epsilon, pl.c, pl.f)
     vm = mean_velocity_ratio(pl.lambda_w, pl.tau, pl.beta)
@@ -249,7 +261,15 @@ def plant_constants(p: Params) -> PlantConstants:
 
 @kernel
 def pitching_moment_signal(u: float, pc: PlantConstants) -> float:
-    """D_q(u) [N m], eq (13), with the set's C_f (the Fig. 11a signal)."""
+    """D_q(u) [N m], eq (13), with the set's C_f (the Fig. 11a signal).
+
+    Parameters
+    ----------
+    u : float
+        Surge speed [m/s].
+    pc : PlantConstants
+        The plant's constants.
+    """
     return pitching_moment_at(u, pc.trim, pc.vm_ratio, pc.rho, pc.A_w, pc.C_f, pc.a, pc.f)
 
 

@@ -14,12 +14,24 @@ from uph.params.sets import Hull
 
 @kernel
 def skew(a: np.ndarray) -> np.ndarray:
-    """S(a), the cross-product matrix: S(a) b = a x b."""
+    """S(a), the cross-product matrix: S(a) b = a x b.
+
+    Parameters
+    ----------
+    a : ndarray
+        Vector (3,).
+    """
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
 
 
 def inertia_about_origin(hull: Hull) -> np.ndarray:
-    """I_O = I_CG - m S(r_g)^2, the inertia tensor about the body origin [kg m^2]."""
+    """I_O = I_CG - m S(r_g)^2, the inertia tensor about the body origin [kg m^2].
+
+    Parameters
+    ----------
+    hull : Hull
+        The hull section of a parameter set.
+    """
     I_cg = np.array(
         [
             [hull.I_x, -hull.I_xy, -hull.I_xz],
@@ -80,6 +92,17 @@ def rigid_body_coriolis(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarr
 
     C = [[0, -S(a)], [-S(a), -S(b)]] with a, b the linear and angular momenta. The
     printed eq (4) has three wrong entries ((1,6), (5,6), (6,5)) and is not skew-symmetric.
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    r_g : ndarray
+        CG position in body axes [m].
+    I_O : ndarray
+        Inertia about the origin [kg m^2].
+    nu : ndarray
+        Body velocities (6,).
     """
     a0, a1, a2, b0, b1, b2 = _momenta(m, r_g, I_O, nu)
     Sa = skew(np.array([a0, a1, a2]))
@@ -96,7 +119,21 @@ def rigid_body_coriolis(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarr
 @kernel
 def coriolis_force(m: float, r_g: np.ndarray, I_O: np.ndarray, nu: np.ndarray, out: np.ndarray
                    ) -> None:
-    """Write C_RB(nu) nu = [nu2 x a, nu1 x a + nu2 x b] into ``out[:6]`` (no allocation)."""
+    """Write C_RB(nu) nu = [nu2 x a, nu1 x a + nu2 x b] into ``out[:6]`` (no allocation).
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    r_g : ndarray
+        CG position in body axes [m].
+    I_O : ndarray
+        Inertia about the origin [kg m^2].
+    nu : ndarray
+        Body velocities (6,).
+    out : ndarray
+        Output array, written in place.
+    """
     a0, a1, a2, b0, b1, b2 = _momenta(m, r_g, I_O, nu)
     u, v, w, p, q, r = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
     out[0] = q * a2 - r * a1

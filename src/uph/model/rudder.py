@@ -14,6 +14,19 @@ def rudder_rate(delta: float, command: float, t_d: float, rate_max: float,
 
     Eq (43) plus the command limit and the slew limit of Sec. 4 (structure A of E-C3).
     Eq (16) is inverted in the paper: the slew time of 30 deg is 30/10 = 3 s, not 1/3 s.
+
+    Parameters
+    ----------
+    delta : float
+        Rudder (steering) angle [rad].
+    command : float
+        Rudder command [rad].
+    t_d : float
+        Rudder time constant [s].
+    rate_max : float
+        Rudder rate limit [rad/s].
+    delta_max : float
+        Rudder limit [rad].
     """
     target = min(max(command, -delta_max), delta_max)
     rate = (target - delta) / t_d
@@ -22,5 +35,15 @@ def rudder_rate(delta: float, command: float, t_d: float, rate_max: float,
 
 @kernel
 def rudder_yaw_moment(delta: float, thrust: float, x_delta: float) -> float:
-    """N = x_delta P_u sin(delta) [N m]: thrust vectored at the transom, eq (39), E-F1."""
+    """N = x_delta P_u sin(delta) [N m]: thrust vectored at the transom, eq (39), E-F1.
+
+    Parameters
+    ----------
+    delta : float
+        Rudder (steering) angle [rad].
+    thrust : float
+        Thrust [N].
+    x_delta : float
+        Steering lever [m].
+    """
     return x_delta * thrust * math.sin(delta)

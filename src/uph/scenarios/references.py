@@ -39,6 +39,15 @@ def reference_at(t: float, rc: ReferenceConstants, out: np.ndarray) -> None:
     """Write [u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''] at time t into ``out`` (6,).
 
     Steps contribute no derivatives (the paper's commands are raw steps).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    rc : ReferenceConstants
+        The reference constants.
+    out : ndarray
+        Output array, written in place.
     """
     a, w = rc.psi_amp, rc.psi_omega
     s, c = math.sin(w * t), math.cos(w * t)

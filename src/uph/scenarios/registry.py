@@ -56,7 +56,13 @@ class Scenario:
     overrides: tuple[tuple[str, float], ...] = ()
 
     def params(self, p):  # type: ignore[no-untyped-def]
-        """``p`` with the scenario's :attr:`overrides` applied (``p`` itself if none)."""
+        """``p`` with the scenario's :attr:`overrides` applied (``p`` itself if none).
+
+        Parameters
+        ----------
+        p
+            The parameter set.
+        """
         return p.replace(dict(self.overrides)) if self.overrides else p
 
     def reference_constants(self) -> ReferenceConstants:
@@ -222,7 +228,13 @@ PAPER_SCENARIOS = ("paper-step", "paper-sine", "paper-porpoising")
 
 
 def get_scenario(scenario_id: str) -> Scenario:
-    """The registered scenario, or a ParameterError listing the allowed ids."""
+    """The registered scenario, or a ParameterError listing the allowed ids.
+
+    Parameters
+    ----------
+    scenario_id : str
+        A registered scenario id.
+    """
     try:
         return SCENARIOS[scenario_id]
     except KeyError:

@@ -123,13 +123,29 @@ class Accumulators(NamedTuple):
 
 
 def new_work(n_diag: int, dead_steps: int) -> Work:
-    """The arrays of :class:`Work` for ``n_diag`` diagnostics and a dead time of steps."""
+    """The arrays of :class:`Work` for ``n_diag`` diagnostics and a dead time of steps.
+
+    Parameters
+    ----------
+    n_diag : int
+        Number of diagnostics.
+    dead_steps : int
+        Rudder dead time in steps.
+    """
     return Work(np.zeros(N_MEAS), np.zeros(N_REF), np.zeros(N_CMD), np.zeros(N_CMD),
                 np.zeros(max(n_diag, 1)), np.zeros((6, 18)), np.zeros(dead_steps + 1))
 
 
 def new_logs(n: int, n_diag: int) -> Logs:
-    """Log buffers for ``n`` rows and ``n_diag`` diagnostics."""
+    """Log buffers for ``n`` rows and ``n_diag`` diagnostics.
+
+    Parameters
+    ----------
+    n : int
+        Count.
+    n_diag : int
+        Number of diagnostics.
+    """
     return Logs(np.zeros((n, N_STATE)), np.zeros((n, N_CMD)), np.zeros((n, N_REF)),
                 np.zeros((n, max(n_diag, 1))), np.zeros((n, N_AUX)))
 
@@ -174,6 +190,15 @@ def apply_command(cmd: np.ndarray, applied: np.ndarray, pc: PlantConstants) -> b
     """Limit the controller's command to the actuator range into ``applied``.
 
     Returns False (and leaves ``applied``) when the command is not finite.
+
+    Parameters
+    ----------
+    cmd : ndarray
+        Controller command (thrust [N], rudder [rad]).
+    applied : ndarray
+        Command limited to the actuator range.
+    pc : PlantConstants
+        The plant's constants.
     """
     thrust, rudder = cmd[0], cmd[1]
     if not (math.isfinite(thrust) and math.isfinite(rudder)):
@@ -216,7 +241,25 @@ TICK_BUILTIN, TICK_KERNEL, TICK_PYTHON = 0, 1, 2
 @kernel
 def no_kernel(constants: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
               cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
-    """The kernel slot of :func:`run_loop` when the controller is not a compiled kernel."""
+    """The kernel slot of :func:`run_loop` when the controller is not a compiled kernel.
+
+    Parameters
+    ----------
+    constants : ndarray
+        The controller's constants.
+    state : ndarray
+        Controller state.
+    meas : ndarray
+        Measurement array.
+    ref : ndarray
+        Reference array.
+    cmd : ndarray
+        Controller command (thrust [N], rudder [rad]).
+    new_state : ndarray
+        Next controller state.
+    diag : ndarray
+        Diagnostics array.
+    """
 
 
 class LoopController(NamedTuple):
@@ -251,7 +294,15 @@ PYTHON_TICKS: dict[int, Callable[[int], int]] = {}
 
 
 def python_tick(handle: int, k: int) -> int:
-    """Run the Python tick of ``handle`` at step ``k``: 0 when it succeeded, else 1."""
+    """Run the Python tick of ``handle`` at step ``k``: 0 when it succeeded, else 1.
+
+    Parameters
+    ----------
+    handle : int
+        Key of the Python tick.
+    k : int
+        Step index.
+    """
     return PYTHON_TICKS[handle](k)
 
 

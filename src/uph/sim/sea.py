@@ -227,7 +227,17 @@ def sea_update(sea: Sea, k: int, t: float, dt: float, x: np.ndarray) -> None:
 def surface_at_cg(env: np.ndarray, x_T: float, x_F: float) -> tuple[float, float]:
     """(zeta at the CG [m], surface slope along the hull [1]) from the step's samples in the
     plant's environment vector ``env`` (the plane through the keel points at body x_T, x_F,
-    as :func:`uph.model.plant.wave_at_keel`)."""
+    as :func:`uph.model.plant.wave_at_keel`).
+
+    Parameters
+    ----------
+    env : ndarray
+        The plant's environment vector.
+    x_T : float
+        Body x of the transom keel point [m].
+    x_F : float
+        Body x of the fore keel point [m].
+    """
     zT = env[ENV_POINT]
     zF = env[ENV_POINT + N_POINT_SAMPLE]
     slope = (zF - zT) / (x_F - x_T)

@@ -78,7 +78,13 @@ KIND_BUILTIN, KIND_COMPILED, KIND_PYTHON = "builtin", "compiled", "python"
 
 
 def nominal_params(model: str | Params) -> Params:
-    """The nominal parameter set of a model id (or a Params object as it is)."""
+    """The nominal parameter set of a model id (or a Params object as it is).
+
+    Parameters
+    ----------
+    model : str | Params
+        Model id or parameter set.
+    """
     if isinstance(model, Params):
         return model
     if model in MODELS:
@@ -88,13 +94,33 @@ def nominal_params(model: str | Params) -> Params:
 
 def resolve_params(model: str | Params, overrides: dict[str, float | str] | None = None
                    ) -> Params:
-    """The simulated boat: the model's parameter set with the run's boat overrides."""
+    """The simulated boat: the model's parameter set with the run's boat overrides.
+
+    Parameters
+    ----------
+    model : str | Params
+        Model id or parameter set.
+    overrides : dict[str, float | str] | None
+        Dotted parameter keys to values (the set's units).
+    """
     return boat_and_design(nominal_params(model), overrides)[0]
 
 
 def step_counts(duration: float, dt: float, rate_hz: float, log_rate_hz: float
                 ) -> tuple[int, int, int]:
-    """(n_steps, ctrl_every, log_every) for a run, validated."""
+    """(n_steps, ctrl_every, log_every) for a run, validated.
+
+    Parameters
+    ----------
+    duration : float
+        Simulated time [s] (the scenario's if None).
+    dt : float
+        RK4 step [s].
+    rate_hz : float
+        Controller rate [Hz].
+    log_rate_hz : float
+        Logging rate [Hz].
+    """
     if not (math.isfinite(dt) and 0.0 < dt <= DT_MAX):
         raise ParameterError(f"dt = {dt:g} s: allowed range (0, {DT_MAX:g}] s")
     if not (math.isfinite(duration) and duration > 0.0):
@@ -161,6 +187,21 @@ def simulate_summary(scenario: str | Scenario, controller: Any = None,
                      overrides: dict[str, float | str] | None = None,
                      duration: float | None = None) -> dict[str, Any]:
     """Simulate one run keeping only the in-loop metrics accumulators (no trajectory).
+
+    Parameters
+    ----------
+    scenario : str | Scenario
+        Scenario id or Scenario.
+    controller : Any
+        Controller id, path, factory or object.
+    model : str | Params
+        Model id or parameter set.
+    dt : float
+        RK4 step [s].
+    overrides : dict[str, float | str] | None
+        Dotted parameter keys to values (the set's units).
+    duration : float | None
+        Simulated time [s] (the scenario's if None).
 
     Returns
     -------
@@ -568,7 +609,21 @@ def diagnostic_variable(name: str, taken: set[str]) -> str:
 
 def to_dataset(logs: Logs, n: int, attrs: dict, diag_names: tuple[str, ...] = autopilot.DIAG_NAMES,
                builtin: bool = True) -> xr.Dataset:
-    """Assemble the labelled Dataset from the first ``n`` log rows."""
+    """Assemble the labelled Dataset from the first ``n`` log rows.
+
+    Parameters
+    ----------
+    logs : Logs
+        Log buffers.
+    n : int
+        Count.
+    attrs : dict
+        Run attributes.
+    diag_names : tuple[str, ...]
+        Diagnostic names.
+    builtin : bool
+        Whether the controller is a built-in.
+    """
     from uph._version import __version__
 
     x, cmd, ref, diag, aux = (a[:n] for a in (logs.x, logs.cmd, logs.ref, logs.diag, logs.aux))

@@ -25,7 +25,13 @@ N_ACC = len(ACC_NAMES)
 
 
 def new_accumulators(n_surge_steps: int) -> tuple[np.ndarray, np.ndarray]:
-    """(acc (N_ACC,), per-surge-step (n, 2): last time out of band from the step, ended out)."""
+    """(acc (N_ACC,), per-surge-step (n, 2): last time out of band from the step, ended out).
+
+    Parameters
+    ----------
+    n_surge_steps : int
+        Number of surge reference steps.
+    """
     acc = np.zeros(N_ACC)
     acc[A_LAST_OUT_H] = -1.0
     steps = np.zeros((max(n_surge_steps, 1), 2))
@@ -43,6 +49,37 @@ def accumulate(acc: np.ndarray, steps: np.ndarray, step_t: np.ndarray, step_band
     ``heading_error`` wrap(psi_d - psi) [rad] and ``surge_error`` u_d - u [m/s] are the
     loop's (not a controller's); ``rho`` the prescribed funnel [rad] where the controller
     has one (else <= 0: not accumulated); ``rudder_cmd`` the command the actuator sees [rad].
+
+    Parameters
+    ----------
+    acc : ndarray
+        Accumulators.
+    steps : ndarray
+        Per-step accumulators of the surge steps.
+    step_t : ndarray
+        Surge step times [s].
+    step_band : ndarray
+        Settling bands [m/s].
+    band_h : float
+        Heading settling band [rad].
+    t : float
+        Time [s].
+    dt : float
+        RK4 step [s].
+    x : ndarray
+        Plant state (13,).
+    heading_error : float
+        Heading error [rad].
+    surge_error : float
+        Surge error [m/s].
+    rho : float
+        Water density [kg/m^3].
+    rudder_cmd : float
+        Rudder command [rad].
+    thrust : float
+        Thrust [N].
+    pc : PlantConstants
+        The plant's constants.
     """
     e = abs(heading_error)
     e_u = abs(surge_error)
