@@ -19,6 +19,13 @@ and the sway-yaw forces of :mod:`uph.model.manoeuvring`. The body origin is the 
 state's z and theta are measured from the reference running attitude (z_ref, tau_ref), the
 equilibrium at :data:`uph.model.planing_hull.REF_SPEED`: trim = tau_ref + theta, CG height
 above the calm water = z_ref - z.
+
+The environment (issue 12) enters through the time t and the vector ``env`` (ENV_* layout,
+written per step by :mod:`uph.sim.sea`): nu is the velocity relative to the water (the
+kinematics add the current), the wind load is added to tau, and the waves act through the
+hydrodynamics at the relative draft, trim and velocities (docs/model.md Sec. 6, "In the
+plant"). ``env`` all zeros (:func:`calm_environment`) is calm water, bit for bit the model
+without it.
 """
 
 from __future__ import annotations
