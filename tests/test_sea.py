@@ -145,3 +145,16 @@ def test_bad_sea_input_exits_2_at_the_cli(key: str, value: str, tmp_path, capsys
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and key.split(".")[1] in err[0]
     assert not out.exists()
+
+
+def test_plot_shows_the_wave_elevation_and_the_measured_heading() -> None:
+    from uph.report.runplots import plot_run
+
+    ds = _run({**SEA, "sensors.heading_noise": 0.5}, duration=2.0)
+    fig = plot_run(ds)
+    titles = [ax.get_title(loc="left") for ax in fig.axes]
+    assert "wave elevation at the boat (CG, positive up)" in titles
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    assert any(label.endswith("measured") for label in labels)
+    calm = plot_run(_run({}, duration=2.0))
+    assert len(calm.axes) == len(fig.axes) - 1
