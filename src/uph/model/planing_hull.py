@@ -311,7 +311,7 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
         # (the root's argument turns negative only far outside the formulas' range, at large
         # trims on a short wetted length, e.g. a boat thrown up by a wave: 0 there)
         vm2 = 1.0 - (c0 - 0.0065 * h.beta_deg * c0_06) / (lam * cos_t)
-        v_m = U * math.sqrt(vm2) if vm2 > 0.0 else 0.0
+        v_m = U * math.sqrt(max(vm2, 0.0))
         rn = v_m * lam * h.b / h.nu
         if rn < 1.0e4:
             rn = 1.0e4
