@@ -47,7 +47,6 @@ from typing import Any
 import numpy as np
 
 from uph.control import autopilot
-from uph.control.autopilot import ControllerConstants
 from uph.errors import UphError
 from uph.jit import kernel
 
@@ -162,7 +161,17 @@ def environment(plan: Plan) -> dict[str, Any]:
 
 def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ
               ) -> tuple[int, float]:
-    """(steps, seconds) of one :func:`uph.sim.loop.run_loop` call; the setup is not timed."""
+    """(steps, seconds) of one :func:`uph.sim.loop.run_loop` call; the setup is not timed.
+
+    Parameters
+    ----------
+    controller : str or object
+        Controller id or object to run.
+    duration : float
+        Simulated time [s].
+    log_rate_hz : float
+        Logging rate [Hz].
+    """
     from uph.sim.loop import STATUS_OK, run_loop
     from uph.sim.simulate import _setup
 
@@ -182,11 +191,18 @@ class NoopController:
         return None
 
     def step(self, state: Any, measurement: Any, reference: Any) -> tuple[Any, Any, dict]:
+        """A constant (thrust, rudder) command.
+
+        Parameters
+        ----------
+        state : None
+            Unused.
+        measurement : Measurement
+            Unused.
+        reference : Reference
+            Unused.
+        """
         return (300.0, 0.0), state, {}
-
-
-N_CC_SCALARS = 46
-"""Scalar fields of :class:`uph.control.autopilot.ControllerConstants` (then 3 arrays)."""
 
 
 @kernel
@@ -194,37 +210,45 @@ def autopilot_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np
                      cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
     """The built-in autopilot as a kernel of :data:`uph.control.KERNEL_SIGNATURE`.
 
-    ``c``: the ControllerConstants scalars, then the three schedule arrays of equal length.
+    Parameters
+    ----------
+    c : ndarray
+        The built-in's constants flattened by :func:`uph.control.autopilot.to_array` (the
+        layout is derived from the constants' types, so it cannot drift from them).
+    state, meas, ref, cmd, new_state, diag : ndarray
+        As in :func:`uph.control.autopilot.step`.
     """
-    n = (c.shape[0] - N_CC_SCALARS) // 3
-    a = N_CC_SCALARS
-    cc = ControllerConstants(
-        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11], c[12],
-        c[13], c[14], c[15], c[16], c[17], c[18], c[19], c[20], c[21], c[22], c[23],
-        c[24], c[25], c[26], c[27], c[28], c[29], c[30], c[31], c[32], c[33], c[34],
-        c[35], c[36], c[37], c[38], c[39], c[40], c[41], c[42], c[43], c[44], c[45],
-        c[a:a + n], c[a + n:a + 2 * n], c[a + 2 * n:a + 3 * n])
-    autopilot.step(cc, state, meas, ref, cmd, new_state, diag)
+    autopilot.step(autopilot.from_array(c), state, meas, ref, cmd, new_state, diag)
 
 
 def compiled_autopilot(controller: str) -> Any:
-    """A built-in autopilot as a :class:`uph.control.CompiledController` (same law)."""
+    """A built-in autopilot as a :class:`uph.control.CompiledController` (same law).
+
+    Parameters
+    ----------
+    controller : str
+        A built-in id (:data:`uph.control.BUILTIN_SPECS`).
+    """
     from uph.control import CompiledController
     from uph.control.registry import controller_constants
     from uph.params import load
     from uph.scenarios import get_scenario
 
-    fields = ControllerConstants._fields
-    if len(fields) != N_CC_SCALARS + 3:  # pragma: no cover - keeps the kernel honest
-        raise UphError("ControllerConstants changed: update uph.bench.autopilot_kernel")
     cc = controller_constants(controller, load(MODEL), get_scenario(SCENARIO).schedule_arrays())
-    flat = np.concatenate([np.array(cc[:N_CC_SCALARS], dtype=float), *cc[N_CC_SCALARS:]])
-    return CompiledController(f"{controller}-compiled", autopilot_kernel, flat,
+    return CompiledController(f"{controller}-compiled", autopilot_kernel, autopilot.to_array(cc),
                               np.zeros(autopilot.N_STATE), autopilot.DIAG_NAMES)
 
 
 def time_controller_loop(controller: Any, duration: float) -> tuple[int, float]:
-    """(steps, seconds) of the loop of one run with a controller object (setup excluded)."""
+    """(steps, seconds) of the loop of one run with a controller object (setup excluded).
+
+    Parameters
+    ----------
+    controller : object
+        Controller object (the protocol).
+    duration : float
+        Simulated time [s].
+    """
     from uph.sim.simulate import _run_python, _setup
 
     s = _setup(SCENARIO, controller, MODEL, DT_S, None, duration, LOG_RATE_HZ)
@@ -239,7 +263,15 @@ def time_controller_loop(controller: Any, duration: float) -> tuple[int, float]:
 
 
 def user_controllers(plan: Plan, builtin_steps_per_s: float) -> dict[str, Any]:
-    """Ticks/s of a no-op Python controller at 1 kHz; compiled/built-in steps/s ratio."""
+    """Ticks/s of a no-op Python controller at 1 kHz; compiled/built-in steps/s ratio.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    builtin_steps_per_s : float
+        Steps per second of the built-in reference run, measured in the same benchmark.
+    """
     ticks, py_s = _median_after_warmup(partial(time_controller_loop, NoopController(),
                                                plan.horizons_s[0]), plan.repetitions)
     steps, c_s = _median_after_warmup(partial(time_controller_loop,
@@ -253,7 +285,15 @@ def user_controllers(plan: Plan, builtin_steps_per_s: float) -> dict[str, Any]:
 
 
 def time_simulate(controller: str, duration: float) -> tuple[int, float]:
-    """(steps, seconds) of one whole :func:`uph.simulate` call (setup and Dataset included)."""
+    """(steps, seconds) of one whole :func:`uph.simulate` call (setup and Dataset included).
+
+    Parameters
+    ----------
+    controller : str
+        Controller id.
+    duration : float
+        Simulated time [s].
+    """
     import uph
 
     t0 = time.perf_counter()
@@ -381,7 +421,13 @@ def _progress(msg: str) -> None:
 
 
 def closed_loop(plan: Plan) -> dict[str, dict[str, float]]:
-    """Steps per second of one run per controller: the loop alone and ``uph.simulate``."""
+    """Steps per second of one run per controller: the loop alone and ``uph.simulate``.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     out = {}
     for c in CONTROLLERS:
         steps, loop_s = _median_after_warmup(partial(time_loop, c, plan.duration_s),
@@ -394,7 +440,15 @@ def closed_loop(plan: Plan) -> dict[str, dict[str, float]]:
 
 
 def plain_python(plan: Plan, jit_steps_per_s: float) -> dict[str, Any]:
-    """The same loop interpreted (``NUMBA_DISABLE_JIT=1``, subprocess) and the speed-up."""
+    """The same loop interpreted (``NUMBA_DISABLE_JIT=1``, subprocess) and the speed-up.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    jit_steps_per_s : float
+        Compiled steps per second, for the speed-up.
+    """
     res, _ = _run_child(_PYTHON_CODE, _child_env(NUMBA_DISABLE_JIT="1"),
                         repr(plan.python_duration_s), str(plan.process_repetitions))
     loop_s = statistics.median(res["loop_s"])
@@ -405,7 +459,13 @@ def plain_python(plan: Plan, jit_steps_per_s: float) -> dict[str, Any]:
 
 
 def first_call_and_memory(plan: Plan) -> tuple[dict[str, float], dict[str, Any]]:
-    """First-call times with an empty and a warm numba cache; then the memory child."""
+    """First-call times with an empty and a warm numba cache; then the memory child.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     cold, cold_wall, warm, warm_wall, imports = [], [], [], [], []
     with tempfile.TemporaryDirectory(prefix="uph-bench-cache-") as root:
         for i in range(plan.cold_repetitions):
@@ -440,7 +500,13 @@ def first_call_and_memory(plan: Plan) -> tuple[dict[str, float], dict[str, Any]]
 
 
 def horizons(plan: Plan) -> list[dict[str, float]]:
-    """Cost of one run at each horizon: it should grow linearly with simulated time."""
+    """Cost of one run at each horizon: it should grow linearly with simulated time.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     out = []
     for T in plan.horizons_s:
         steps, loop_s = _median_after_warmup(partial(time_loop, REFERENCE_CONTROLLER, T),
@@ -461,6 +527,11 @@ def parallel(plan: Plan) -> tuple[dict[str, Any], list[dict[str, float]]]:
 
     Every repetition measures each case once (1 worker, all workers, each batch size), so a
     passing slowdown of the machine falls on one sample of each case, not on all of one.
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
     """
     n = os.cpu_count() or 1
     runs = 4 * n
@@ -494,7 +565,13 @@ def parallel(plan: Plan) -> tuple[dict[str, Any], list[dict[str, float]]]:
 
 def reproduce_times(quick: bool) -> dict[str, float | None]:
     """Wall time of the main job, `uph reproduce`, in a fresh process: first with an empty
-    numba cache, then with the cache that run filled (skipped with ``quick``)."""
+    numba cache, then with the cache that run filled (skipped with ``quick``).
+
+    Parameters
+    ----------
+    quick : bool
+        Skip (null results) with --quick.
+    """
     if quick:
         return {"cold_s": None, "warm_s": None}
     out: dict[str, float | None] = {}
@@ -518,7 +595,13 @@ GYM_RATE_HZ = 50.0
 
 def time_gym_episode(duration: float) -> tuple[int, float]:
     """(env steps, seconds) of one episode of ``duration`` s of :data:`GYM_ENV`, constant
-    action."""
+    action.
+
+    Parameters
+    ----------
+    duration : float
+        Episode length [s].
+    """
     import gymnasium
     import numpy as np
 
@@ -539,7 +622,13 @@ def time_gym_episode(duration: float) -> tuple[int, float]:
 
 def gym_env(plan: Plan) -> dict[str, Any] | None:
     """Environment steps per second over episodes of ``plan.duration_s`` (``None`` when
-    Gymnasium is not installed)."""
+    Gymnasium is not installed).
+
+    Parameters
+    ----------
+    plan : Plan
+        The benchmark plan (durations and repetitions; QUICK with --quick).
+    """
     try:
         import gymnasium  # noqa: F401
     except ImportError:
@@ -557,7 +646,13 @@ def _spread(values: list[float]) -> float:
 
 
 def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
-    """Each target of :data:`TARGETS` with its measured value and whether it is met."""
+    """Each target of :data:`TARGETS` with its measured value and whether it is met.
+
+    Parameters
+    ----------
+    r : dict
+        Benchmark results (the JSON document).
+    """
     measured: dict[str, float | None] = {
         "loop_steps_per_s": r["closed_loop"][REFERENCE_CONTROLLER]["steps_per_s"],
         "speedup_vs_python": r["plain_python"]["speedup"],
@@ -585,7 +680,13 @@ def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def run(quick: bool = False) -> dict[str, Any]:
-    """Run every measurement; the dictionary ``uph bench --json`` prints."""
+    """Run every measurement; the dictionary ``uph bench --json`` prints.
+
+    Parameters
+    ----------
+    quick : bool
+        Short horizons (smoke test).
+    """
     import numba
     import numpy as np
 
@@ -638,7 +739,13 @@ def _n(x: float) -> str:
 
 
 def format_table(r: dict[str, Any]) -> str:
-    """The human-readable report of :func:`run`'s results."""
+    """The human-readable report of :func:`run`'s results.
+
+    Parameters
+    ----------
+    r : dict
+        Benchmark results (the JSON document).
+    """
     m, s = r["machine"], r["setup"]
     load = m["load_average_1min"]
     lines = [
@@ -714,14 +821,28 @@ def format_table(r: dict[str, Any]) -> str:
 
 
 def cli_main(json_output: bool = False, quick: bool = False) -> int:
-    """``uph bench [--json] [--quick]``: print the results; 1 if a full run misses a target."""
+    """``uph bench [--json] [--quick]``: print the results; 1 if a full run misses a target.
+
+    Parameters
+    ----------
+    json_output : bool
+        Print the results as JSON.
+    quick : bool
+        Short horizons (smoke test); never fails on a target.
+    """
     r = run(quick=quick)
     print(json.dumps(r, indent=2) if json_output else format_table(r))
     return 0 if quick or r["all_targets_met"] else 1
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``benchmarks/run_benchmarks.py`` (the same as ``uph bench``)."""
+    """Entry point of ``benchmarks/run_benchmarks.py`` (the same as ``uph bench``).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments (sys.argv if None).
+    """
     import argparse
 
     parser = argparse.ArgumentParser(prog="run_benchmarks.py", description=__doc__.split("\n")[0])

@@ -46,7 +46,6 @@ from uph.control.baselines.common import (
     S_STARTED,
     bandwidth,
     common_constants,
-    effective_yaw_inertia,
     lag_inversion,
     observer_bandwidth,
     rudder_gain,
@@ -57,6 +56,7 @@ from uph.control.baselines.common import (
 from uph.control.protocol import CompiledController
 from uph.control.terms import wrap_angle
 from uph.jit import kernel
+from uph.model.nomoto import yaw_design_model
 from uph.params.sets import Params
 
 K_WC, K_L1, K_L2, K_L3, K_L4 = range(N_COMMON, N_COMMON + 5)
@@ -92,7 +92,21 @@ def adrc_eso_gains(omega_o: float, a: float) -> tuple[float, float, float, float
 
 
 def adrc_eso_error_matrix(a: float, l1: float, l2: float, l3: float, l4: float) -> np.ndarray:
-    """Error dynamics matrix of the 4-state ESO for (psi - z_1, ..., f - z_4)."""
+    """Error dynamics matrix of the 4-state ESO for (psi - z_1, ..., f - z_4).
+
+    Parameters
+    ----------
+    a : float
+        Yaw damping rate a = N_r/I_z of the model [1/s].
+    l1 : float
+        Observer gain 1.
+    l2 : float
+        Observer gain 2.
+    l3 : float
+        Observer gain 3.
+    l4 : float
+        Observer gain 4.
+    """
     return np.array([[-l1, 1.0, 0.0, 0.0], [-l2, 0.0, 1.0, 0.0], [-l3, 0.0, -a, 1.0],
                      [-l4, 0.0, 0.0, 0.0]])
 
@@ -100,7 +114,25 @@ def adrc_eso_error_matrix(a: float, l1: float, l2: float, l3: float, l4: float) 
 @kernel
 def adrc_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
                 cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
-    """One tick of ``adrc`` (kernel signature of :class:`uph.control.CompiledController`)."""
+    """One tick of ``adrc`` (kernel signature of :class:`uph.control.CompiledController`).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (layout of its module).
+    state : ndarray
+        Controller state of the previous tick (read only).
+    meas : ndarray (N_MEAS,)
+        t, eta[6], nu[6], delta.
+    ref : ndarray (N_REF,)
+        u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''.
+    cmd : ndarray (N_CMD,)
+        Output: thrust [N], rudder command [rad].
+    new_state : ndarray
+        Output: the controller state for the next tick.
+    diag : ndarray
+        Output: one slot per diagnostic name.
+    """
     t = meas[0]
     h = tick_interval(c, state, t)
     thrust, P_u, e_u, sigma_u, integrand = surge_command(c, state[S_INTEGRAL], meas, ref[0],
@@ -158,7 +190,8 @@ def make_adrc(p: Params, *, kappa: float = DEFAULT_KAPPA,
     """
     omega_c = bandwidth(p, kappa)
     omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
-    a = p.damping.D_66 / effective_yaw_inertia(p)
+    yaw = yaw_design_model(p)
+    a = yaw.N / yaw.I_z
     constants = np.array([*common_constants(p, surge_pt), omega_c, *adrc_eso_gains(omega_o, a)])
     assert len(constants) == N_CONST
     return CompiledController("adrc", adrc_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,
