@@ -549,8 +549,10 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
         Rudder command [rad] (after the dead time).
     disturbance : float
         1.0 where the scenario switches the pitching-moment disturbance on, else 0.0.
-    env : ndarray, shape (N_ENV,)
-        Environment input (ENV_* layout; :func:`calm_environment` for calm water).
+    env : ndarray, shape (N_ENV,), or None
+        Environment input (ENV_* layout; :func:`calm_environment` for calm water). None
+        compiles the calm specialisation (the loop's calm runs): numba prunes every
+        ``env is not None`` branch, so calm water costs nothing.
     pc : PlantConstants
     work : ndarray, shape (>= 18,)
         Scratch.
@@ -564,9 +566,13 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
     m33 = m35 = m55 = 0.0
     cf = sf = st = 0.0
     ct = 1.0
-    env_on = env[ENV_ON] != 0.0
+    env_on = False
+    waves = False
+    if env is not None:  # None: the calm specialisation, compiled without any of this
+        env_on = env[ENV_ON] != 0.0
+        waves = env_on and env[ENV_WAVES] != 0.0
     if pc.model == MODEL_SAVITSKY:
-        if env_on and env[ENV_WAVES] != 0.0:  # out of line: the calm path stays compact
+        if waves:  # out of line: the calm path stays compact
             _planing_force_waves(x, t, thrust, disturbance, env, pc, work[0:13])
         else:  # tau, added mass, trig
             planing_force(x, t, thrust, disturbance, env, pc, work[0:13])
@@ -585,13 +591,14 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
     restoring_force(eta, pc.G, force)
     for i in range(6):
         tau[i] -= force[i]
-    if env_on:
-        tau[0] += env[ENV_WIND]
-        tau[1] += env[ENV_WIND + 1]
-        tau[3] += env[ENV_WIND + 2]
-        tau[5] += env[ENV_WIND + 3]
-        if pc.model != MODEL_SAVITSKY and env[ENV_WAVES] != 0.0:
-            paper_wave_force(x, t, env, pc, tau)
+    if env is not None:
+        if env_on:
+            tau[0] += env[ENV_WIND]
+            tau[1] += env[ENV_WIND + 1]
+            tau[3] += env[ENV_WIND + 2]
+            tau[5] += env[ENV_WIND + 3]
+            if pc.model != MODEL_SAVITSKY and waves:
+                paper_wave_force(x, t, env, pc, tau)
     for i in range(6):
         acc = 0.0
         for j in range(6):
@@ -605,9 +612,10 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
         eta_dot_trig(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]), nu, out)
     else:
         eta_dot(eta, nu, out)
-    if env_on:
-        out[0] += env[ENV_CURRENT]
-        out[1] += env[ENV_CURRENT + 1]
+    if env is not None:
+        if env_on:
+            out[0] += env[ENV_CURRENT]
+            out[1] += env[ENV_CURRENT + 1]
     out[DELTA] = rudder_rate(x[DELTA], rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)
 
 

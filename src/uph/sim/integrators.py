@@ -29,8 +29,9 @@ def rk4_step(x: np.ndarray, t: float, dt: float, thrust: float, rudder_cmd: floa
         Held thrust [N] and rudder command [rad].
     disturbance : float
         The scenario's pitching-moment switch (0.0 or 1.0).
-    env : ndarray, shape (N_ENV,)
-        The plant's environment input (:func:`uph.model.plant.calm_environment` when calm).
+    env : ndarray, shape (N_ENV,), or None
+        The plant's environment input (:func:`uph.model.plant.calm_environment` when calm;
+        None compiles the calm specialisation, as :func:`uph.sim.loop.run_loop` does).
     pc : PlantConstants
         The plant's constants.
     scratch : ndarray, shape (6, 18)

@@ -424,7 +424,10 @@ def run_loop(x: np.ndarray, pc: PlantConstants, ctrl: LoopController, rc: Refere
                    e_u, rho, rudder_in, thrust, pc)
         if k == n_steps:
             break
-        rk4_step(x, t, dt, thrust, rudder_in, disturbance, env, pc, scratch)
+        if sea_on != 0:
+            rk4_step(x, t, dt, thrust, rudder_in, disturbance, env, pc, scratch)
+        else:  # the calm specialisation (env None: no environment code compiled in)
+            rk4_step(x, t, dt, thrust, rudder_in, disturbance, None, pc, scratch)
         for j in range(x.shape[0]):
             if not math.isfinite(x[j]):
                 return STATUS_NONFINITE, k + 1, n_logged
