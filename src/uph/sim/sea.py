@@ -9,7 +9,8 @@ and writes the plant's environment vector (:data:`uph.model.plant.N_ENV`, ENV_* 
   (:func:`uph.environment.phasor_step`), reset exactly every
   :data:`uph.environment.waves.RESYNC_STEPS`, and sampled with their rates
   (:func:`uph.environment.phasor_sample`);
-- gusts: the same kernels on the gust table (one point, k = 0);
+- gusts: the same kernels on the gust table (one point, k = 0), updated every
+  :data:`GUST_EVERY` steps (the spectrum ends at 1 Hz);
 - wind: :func:`uph.environment.wind_load` at the step's start (ground velocity = the state's
   water-relative one plus the current), held over the step;
 - current: (v_N, v_E), constant.
@@ -57,6 +58,11 @@ from uph.model.plant import (
     PlantConstants,
 )
 from uph.params.sets import Params
+
+
+GUST_EVERY = 10
+"""Steps between updates of the gust speed (held in between: at dt = 1 ms a 100 Hz
+sample of a spectrum that ends at 1 Hz); divides :data:`RESYNC_STEPS`."""
 
 
 class Sea(NamedTuple):
@@ -209,9 +215,10 @@ def sea_update(sea: Sea, k: int, t: float, dt: float, x: np.ndarray) -> None:
             gt, G, S = sea.gust_table, sea.G, sea.sample
             if reset:
                 phasor_reset(gt, G, 0, t, 0.0, 0.0)
-            else:
-                phasor_step(gt, G, 0, dt, 0.0, 0.0)
-            phasor_sample(gt, G, 0, 0.0, 0.0, S[2])
+                phasor_sample(gt, G, 0, 0.0, 0.0, S[2])
+            elif k % GUST_EVERY == 0:  # the gusts reach 1 Hz: sampled at 1/(GUST_EVERY dt)
+                phasor_step(gt, G, 0, GUST_EVERY * dt, 0.0, 0.0)
+                phasor_sample(gt, G, 0, 0.0, 0.0, S[2])
             V = V + S[2, 0]
             if V < 0.0:
                 V = 0.0
