@@ -198,7 +198,7 @@ SCENARIOS: dict[str, Scenario] = {
         ),
         Scenario(
             "cross-current", 1,
-            "The physical boat at 10 kn, heading 0 then the paper's sine heading from 20 s, "
+            "The physical boat at 10 kn, heading 0 then a 30 deg heading step at 20 s, "
             "in a uniform 0.5 m/s current setting east (on the beam), 80 s (issue 12): the "
             "water-relative motion is the calm run's, the track drifts 0.5 m/s east.",
             duration_s=80.0, surge_steps=((0.0, 10.0 * KNOT),),
