@@ -19,6 +19,7 @@ from uph.cli import main
 from uph.control import PAPER_CONTROLLERS
 from uph.reproduce import reproduce
 from uph.scenarios import PAPER_SCENARIOS
+from uph.scenarios.registry import SEA_SCENARIOS
 
 GOLDEN = Path(__file__).parent / "golden" / "metrics.json"
 MODELS = ("paper", "physical")
@@ -98,8 +99,9 @@ null final error); every leaf the golden file has is still compared."""
 def test_golden_metrics(reproduced):
     _, doc = reproduced
     golden = json.loads(GOLDEN.read_text())
-    paper_runs = [r for r in doc["runs"]
-                  if r["controller"] in (*PAPER_CONTROLLERS, "open-loop")]
+    paper_runs = [r for r in doc["runs"]  # the sea runs (issue 12) are not in the golden
+                  if r["controller"] in (*PAPER_CONTROLLERS, "open-loop")
+                  and r["scenario"] not in SEA_SCENARIOS]
     assert len(paper_runs) == len(golden["runs"])
     for got, want in zip(paper_runs, golden["runs"], strict=True):
         key = (want["scenario"], want["controller"], want["model"])
