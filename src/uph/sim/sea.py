@@ -59,7 +59,6 @@ from uph.model.plant import (
 )
 from uph.params.sets import Params
 
-
 GUST_EVERY = 10
 """Steps between updates of the gust speed (held in between: at dt = 1 ms a 100 Hz
 sample of a spectrum that ends at 1 Hz); divides :data:`RESYNC_STEPS`."""
