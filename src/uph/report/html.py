@@ -269,6 +269,13 @@ BEYOND_COLUMNS: tuple[tuple[str, str, str, int], ...] = (
 )
 
 
+def _nav_label(title: str) -> str:
+    """A section's short name in the navigation bar (the two "Beyond the paper" sections by
+    what they hold)."""
+    head, _, tail = title.partition(": ")
+    return tail[:1].upper() + tail[1:] if head == "Beyond the paper" and tail else head
+
+
 def _beyond(metrics_doc: Mapping[str, Any]) -> str:
     """Section "Beyond the paper": the baselines on the paper scenarios, the abstract's claim."""
     info = metrics_doc.get("beyond_the_paper") or {}
@@ -495,7 +502,7 @@ def render_report(runs: Runs, metrics_doc: Mapping[str, Any], figures: Sequence[
         ("sea", "Beyond the paper: the sea", _sea(metrics_doc)),
         ("runs", "Per-run metrics", _run_metrics(metrics_doc)),
     ]
-    nav = "<nav>" + "".join(f'<a href="#{sid}">{esc(title.split(":")[0])}</a>'
+    nav = "<nav>" + "".join(f'<a href="#{sid}">{esc(_nav_label(title))}</a>'
                             for sid, title, _ in sections) + "</nav>"
     body = "\n".join(f'<h2 id="{sid}">{esc(title)}</h2>\n{content}'
                      for sid, title, content in sections)
