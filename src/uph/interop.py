@@ -41,6 +41,7 @@ from uph.model.plant import (
     calm_environment,
     derivative_into,
     plant_constants,
+    plant_hull,
 )
 from uph.params.sets import Params
 
@@ -80,6 +81,7 @@ class _Plant:
 
     def __init__(self, p: Params, disturbance: bool):
         self.pc: PlantConstants = plant_constants(p)
+        self.hull = plant_hull(self.pc)
         self.disturbance = float(disturbance)
         self.work = np.zeros(18)
         self.env = calm_environment()
@@ -93,7 +95,7 @@ class _Plant:
         if limit:
             thrust = min(max(float(thrust), pc.thrust_min), pc.thrust_max)
         derivative_into(np.ascontiguousarray(x, dtype=float), 0.0, thrust, float(rudder_cmd),
-                        self.disturbance, self.env, pc, self.work, out)
+                        self.disturbance, self.env, pc, self.hull, self.work, out)
         return out
 
 

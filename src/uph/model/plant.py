@@ -266,6 +266,17 @@ def plant_constants(p: Params) -> PlantConstants:
     )
 
 
+def plant_hull(pc: PlantConstants) -> HullData | None:
+    """The ``hull`` argument of :func:`derivative_into`: ``pc.hd`` for MODEL_SAVITSKY, else None.
+
+    Parameters
+    ----------
+    pc : PlantConstants
+        The plant's constants.
+    """
+    return pc.hd if pc.model == MODEL_SAVITSKY else None
+
+
 @kernel
 def pitching_moment_signal(u: float, pc: PlantConstants) -> float:
     """D_q(u) [N m], eq (13), with the set's C_f (the Fig. 11a signal).
@@ -365,10 +376,10 @@ def wave_at_keel(t: float, env: np.ndarray, x_T: float, x_F: float, cpsi: float,
 
 @kernel
 def _planing_force_waves(x: np.ndarray, t: float, thrust: float, disturbance: float,
-                         env: np.ndarray, pc: PlantConstants, out: np.ndarray) -> None:
+                         env: np.ndarray, pc: PlantConstants, hd: HullData,
+                         out: np.ndarray) -> None:
     """:func:`planing_force` in waves (see there); a separate kernel so the calm path stays
     as compact as before."""
-    hd = pc.hd
     u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
     phi, theta = x[3], x[4]
     cf, sf = math.cos(phi), math.sin(phi)
@@ -424,7 +435,7 @@ def _planing_force_waves(x: np.ndarray, t: float, thrust: float, disturbance: fl
 
 @kernel(inline="always")
 def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
-                  env: np.ndarray, pc: PlantConstants, out: np.ndarray) -> None:
+                  env: np.ndarray, pc: PlantConstants, hd: HullData, out: np.ndarray) -> None:
     """Write tau of MODEL_SAVITSKY into out[:6]: planing hydrodynamics, gravity, thrust.
 
     - Savitsky lift, friction and moment (:func:`uph.model.planing_hull.hull_forces_full`) at
@@ -461,10 +472,11 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
     env : ndarray, shape (N_ENV,)
         The environment input (:func:`calm_environment` for calm water).
     pc : PlantConstants
+    hd : HullData
+        The planing hull (``pc.hd``).
     out : ndarray, shape (>= 13,)
         tau (6), the heave-pitch added mass (3) and cos/sin of roll and pitch (4).
     """
-    hd = pc.hd
     u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
     phi, theta = x[3], x[4]
     cf, sf = math.cos(phi), math.sin(phi)
@@ -524,8 +536,8 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
 
 @kernel(inline="always")  # into rk4_step: its four stage views then need no reference counts
 def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
-                    disturbance: float, env: np.ndarray, pc: PlantConstants, work: np.ndarray,
-                    out: np.ndarray) -> None:
+                    disturbance: float, env: np.ndarray, pc: PlantConstants,
+                    hull: HullData | None, work: np.ndarray, out: np.ndarray) -> None:
     """Write x_dot into ``out`` (13,), using ``work`` (>= 18,) as scratch; no allocation.
 
     (MODEL_SAVITSKY uses work[0:13]: tau, the heave-pitch added mass, roll/pitch trig.)
@@ -554,6 +566,11 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
         compiles the calm specialisation (the loop's calm runs): numba prunes every
         ``env is not None`` branch, so calm water costs nothing.
     pc : PlantConstants
+    hull : HullData or None
+        The planing hull for MODEL_SAVITSKY (``pc.hd``), None for the paper model's
+        completions (:func:`plant_hull` says which). The model is chosen by this argument's
+        type, so numba compiles each model without the other's code: a runtime branch on
+        ``pc.model`` here made the paper model 45 % slower (docs/architecture.md).
     work : ndarray, shape (>= 18,)
         Scratch.
     out : ndarray, shape (13,)
@@ -571,11 +588,11 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
     if env is not None:  # None: the calm specialisation, compiled without any of this
         env_on = env[ENV_ON] != 0.0
         waves = env_on and env[ENV_WAVES] != 0.0
-    if pc.model == MODEL_SAVITSKY:
+    if hull is not None:  # MODEL_SAVITSKY
         if waves:  # out of line: the calm path stays compact
-            _planing_force_waves(x, t, thrust, disturbance, env, pc, work[0:13])
+            _planing_force_waves(x, t, thrust, disturbance, env, pc, hull, work[0:13])
         else:  # tau, added mass, trig
-            planing_force(x, t, thrust, disturbance, env, pc, work[0:13])
+            planing_force(x, t, thrust, disturbance, env, pc, hull, work[0:13])
         m33 = pc.m + work[6]
         m35 = work[7]
         m55 = pc.I_O[1][1] + work[8]
@@ -597,18 +614,17 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
             tau[1] += env[ENV_WIND + 1]
             tau[3] += env[ENV_WIND + 2]
             tau[5] += env[ENV_WIND + 3]
-            if pc.model != MODEL_SAVITSKY and waves:
+            if hull is None and waves:
                 paper_wave_force(x, t, env, pc, tau)
     for i in range(6):
         acc = 0.0
         for j in range(6):
             acc += pc.M_inv[i][j] * tau[j]
         out[6 + i] = acc
-    if pc.model == MODEL_SAVITSKY:  # heave-pitch: the 2x2 block at the instantaneous state
+    if hull is not None:  # heave-pitch: the 2x2 block at the instantaneous state
         det = m33 * m55 - m35 * m35
         out[8] = (m55 * tau[2] - m35 * tau[4]) / det
         out[10] = (m33 * tau[4] - m35 * tau[2]) / det
-    if pc.model == MODEL_SAVITSKY:
         eta_dot_trig(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]), nu, out)
     else:
         eta_dot(eta, nu, out)
@@ -681,7 +697,7 @@ def derivative(t: float, x: np.ndarray, inputs: tuple[float, float], disturbance
     out = np.zeros(N_STATE)
     e = calm_environment() if env is None else np.ascontiguousarray(env, dtype=float)
     derivative_into(np.asarray(x, dtype=float), float(t), thrust, float(inputs[1]),
-                    float(disturbance), e, pc, np.zeros(18), out)
+                    float(disturbance), e, pc, plant_hull(pc), np.zeros(18), out)
     return out
 
 

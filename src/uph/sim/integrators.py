@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from uph.jit import kernel
-from uph.model.plant import PlantConstants, calm_environment, derivative_into
+from uph.model.plant import (
+    MODEL_SAVITSKY,
+    PlantConstants,
+    calm_environment,
+    derivative_into,
+)
+from uph.model.planing_hull import HullData
 
 
 @kernel
@@ -37,20 +43,32 @@ def rk4_step(x: np.ndarray, t: float, dt: float, thrust: float, rudder_cmd: floa
     scratch : ndarray, shape (6, 18)
         Rows 0-3 take k1..k4, row 4 the stage state, row 5 the force work space.
     """
+    # one branch per step, each side a specialisation compiled without the other model
+    if pc.model == MODEL_SAVITSKY:
+        _rk4(x, t, dt, thrust, rudder_cmd, disturbance, env, pc, pc.hd, scratch)
+    else:
+        _rk4(x, t, dt, thrust, rudder_cmd, disturbance, env, pc, None, scratch)
+
+
+@kernel
+def _rk4(x: np.ndarray, t: float, dt: float, thrust: float, rudder_cmd: float,
+         disturbance: float, env: np.ndarray, pc: PlantConstants, hull: HullData | None,
+         scratch: np.ndarray) -> None:
+    """:func:`rk4_step` of one model (``hull``: :func:`uph.model.plant.derivative_into`)."""
     n = x.shape[0]
     k1, k2, k3, k4 = scratch[0], scratch[1], scratch[2], scratch[3]
     xs, work = scratch[4], scratch[5]
-    derivative_into(x, t, thrust, rudder_cmd, disturbance, env, pc, work, k1)
+    derivative_into(x, t, thrust, rudder_cmd, disturbance, env, pc, hull, work, k1)
     for i in range(n):
         xs[i] = x[i] + 0.5 * dt * k1[i]
     th = t + 0.5 * dt
-    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, work, k2)
+    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, hull, work, k2)
     for i in range(n):
         xs[i] = x[i] + 0.5 * dt * k2[i]
-    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, work, k3)
+    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, hull, work, k3)
     for i in range(n):
         xs[i] = x[i] + dt * k3[i]
-    derivative_into(xs[:n], t + dt, thrust, rudder_cmd, disturbance, env, pc, work, k4)
+    derivative_into(xs[:n], t + dt, thrust, rudder_cmd, disturbance, env, pc, hull, work, k4)
     for i in range(n):
         x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
