@@ -39,7 +39,12 @@ from uph.control.heading import (
     second_order_surface,
 )
 from uph.control.surge import surge_coupling, surge_integrand, surge_law
-from uph.control.terms import funnel, wrap_angle
+from uph.control.terms import (
+    funnel,
+    predefined_time_scale,
+    sig_reg_coefficients,
+    wrap_angle,
+)
 from uph.jit import kernel
 from uph.model.kinematics import heading_rate
 from uph.model.plant import total_mass_matrix
@@ -140,12 +145,43 @@ class DesignModel(NamedTuple):
     thrust_max: float
 
 
+class Derived(NamedTuple):
+    """Constants the laws compute from the gains, precomputed (:func:`derived_of`): the
+    (l1, l2) of :func:`uph.control.terms.sig_reg_coefficients` for alpha_1 and alpha_2 and
+    the (sqrt 2)^(gamma+1) of :func:`uph.control.terms.predefined_time_scale` for gamma_u
+    and gamma_r. Each would otherwise be a ``pow`` per tick; the numbers are the same."""
+
+    l1_1: float
+    l2_1: float
+    l1_2: float
+    l2_2: float
+    scale_u: float
+    scale_r: float
+
+
+def derived_of(g: Gains) -> Derived:
+    """The :class:`Derived` constants of gains ``g`` (by the compiled functions the laws
+    would call, so the numbers are bit for bit theirs).
+
+    Parameters
+    ----------
+    g : Gains
+        The law's gains.
+    """
+    l1_1, l2_1 = sig_reg_coefficients(g.alpha_1, g.eps0)
+    l1_2, l2_2 = sig_reg_coefficients(g.alpha_2, g.eps0)
+    return Derived(float(l1_1), float(l2_1), float(l1_2), float(l2_2),
+                   float(predefined_time_scale(g.gamma_u)),
+                   float(predefined_time_scale(g.gamma_r)))
+
+
 class ControllerConstants(NamedTuple):
     """Compiled controller data: structure, gains, the controller's boat model, schedule."""
 
     structure: Structure
     gains: Gains
     model: DesignModel
+    derived: Derived
     schedule_t: np.ndarray
     schedule_thrust: np.ndarray
     schedule_rudder: np.ndarray
@@ -199,20 +235,22 @@ def build_constants(structure: Structure, p: Params,
         schedule = (np.zeros(1), np.zeros(1), np.zeros(1))
     times, thrust, rudder = (np.ascontiguousarray(a, dtype=float) for a in schedule)
     structure = structure._replace(prescribed_printed=int(g.prescribed_sign == "printed"))
-    return ControllerConstants(Structure(*map(int, structure)), gains, model, times, thrust,
-                               rudder)
+    return ControllerConstants(Structure(*map(int, structure)), gains, model,
+                               derived_of(gains), times, thrust, rudder)
 
 
 N_STRUCTURE = len(Structure._fields)
 N_GAINS = len(Gains._fields)
 N_MODEL = len(DesignModel._fields)
-N_HEAD = N_STRUCTURE + N_GAINS + N_MODEL
+N_DERIVED = len(Derived._fields)
+N_HEAD = N_STRUCTURE + N_GAINS + N_MODEL + N_DERIVED
 _MODEL_AT = N_STRUCTURE + N_GAINS
+_DERIVED_AT = _MODEL_AT + N_MODEL
 """Scalars at the head of :func:`to_array`'s layout (then the three schedule arrays)."""
 
 
 def to_array(cc: ControllerConstants) -> np.ndarray:
-    """``cc`` as one float64 array: structure, gains, model, then the three schedules.
+    """``cc`` as one float64 array: structure, gains, model, derived, then the three schedules.
 
     Parameters
     ----------
@@ -220,8 +258,8 @@ def to_array(cc: ControllerConstants) -> np.ndarray:
         Constants whose three schedule arrays have equal length.
     """
     return np.concatenate([np.array(cc.structure, dtype=float), np.array(cc.gains, dtype=float),
-                           np.array(cc.model, dtype=float), cc.schedule_t, cc.schedule_thrust,
-                           cc.schedule_rudder])
+                           np.array(cc.model, dtype=float), np.array(cc.derived, dtype=float),
+                           cc.schedule_t, cc.schedule_thrust, cc.schedule_rudder])
 
 
 @kernel
@@ -239,7 +277,7 @@ def from_array(c: np.ndarray) -> ControllerConstants:
     # it): numba's to_fixed_tuple would check the length and raise, which keeps reference
     # counting alive and made this copy 50 % slower; an astype would allocate per call. A
     # field added to a type without an argument here fails when numba compiles this.
-    o, m = N_STRUCTURE, _MODEL_AT
+    o, m, d = N_STRUCTURE, _MODEL_AT, _DERIVED_AT
     return ControllerConstants(
         Structure(int(c[0]), int(c[1]), int(c[2]), int(c[3]), int(c[4])),
         Gains(c[o], c[o + 1], c[o + 2], c[o + 3], c[o + 4], c[o + 5], c[o + 6], c[o + 7],
@@ -248,6 +286,7 @@ def from_array(c: np.ndarray) -> ControllerConstants:
               c[o + 22], c[o + 23], c[o + 24], c[o + 25], c[o + 26], c[o + 27]),
         DesignModel(c[m], c[m + 1], c[m + 2], c[m + 3], c[m + 4], c[m + 5], c[m + 6],
                     c[m + 7], c[m + 8], c[m + 9], c[m + 10], c[m + 11]),
+        Derived(c[d], c[d + 1], c[d + 2], c[d + 3], c[d + 4], c[d + 5]),
         c[a:a + n], c[a + n:a + 2 * n], c[a + 2 * n:a + 3 * n])
 
 
@@ -305,7 +344,8 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
     integral, psi_dot_prev = state[S_INTEGRAL], state[S_PSI_DOT]
     t_prev, started = state[S_TIME], state[S_STARTED] > 0.5
     dt = t - t_prev if started else 0.0
-    st, g, m = cc.structure, cc.gains, cc.model
+    st, g, m, dv = cc.structure, cc.gains, cc.model, cc.derived
+    reg_1, reg_2 = (dv.l1_1, dv.l2_1), (dv.l1_2, dv.l2_2)
     k = _schedule_index(t, cc.schedule_t)
     scheduled_thrust, scheduled_rudder = cc.schedule_thrust[k], cc.schedule_rudder[k]
 
@@ -330,7 +370,7 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
         f_u = surge_coupling(v, w, p, q, r, m.x_g, m.y_g, m.z_g)
         u_eq, u_rob, u_pt = surge_law(sigma_u, e_u, u_d_dot, f_u, g.c_u1, g.c_u2, g.c_u3,
                                       g.k_u1, g.k_u2, g.eps_u, float(st.surge_pt), g.p_u, g.T_cu,
-                                      g.gamma_u)
+                                      g.gamma_u, dv.scale_u)
         thrust = m.mass * (u_eq + u_rob + u_pt)
         # P_u of (39)/(50): the thrust the propeller will give over this tick (this tick's
         # command within its limits), floored because the law divides by it (E-F7b).
@@ -338,19 +378,20 @@ def step(cc: ControllerConstants, state: np.ndarray, meas: np.ndarray, ref: np.n
         b = m.x_delta * P_u / m.I_z
         if st.law == LAW_TSMC_1ST:
             f_r = (m.I_x - m.I_y) / m.I_z * p * q
-            sigma_r = first_order_surface(e, de, g.k_r2, g.alpha_2, g.eps0)
+            sigma_r = first_order_surface(e, de, g.k_r2, g.alpha_2, g.eps0, reg_2)
             u_req = first_order_acceleration(sigma_r, e, de, psi_d_ddot, f_r, g.c_r1, g.c_r2,
-                                             g.c_r3, g.k_r2, g.alpha_2, g.eps_r, g.eps0)
+                                             g.c_r3, g.k_r2, g.alpha_2, g.eps_r, g.eps0, reg_2)
             rudder = u_req / b
         else:
             sigma_r = second_order_surface(e, de, dde, g.k_r1, g.k_r2, g.alpha_1, g.alpha_2,
-                                           g.eps0)
+                                           g.eps0, reg_1, reg_2)
             u_req = second_order_equivalent(sigma_r, e, de, dde, psi_d_dddot,
                                             lag_drift(delta, b, m.t_d), g.c_r1, g.c_r2,
-                                            g.k_r1, g.k_r2, g.alpha_1, g.alpha_2, g.eps0)
+                                            g.k_r1, g.k_r2, g.alpha_1, g.alpha_2, g.eps0,
+                                            reg_1, reg_2)
             u_rrob = robust_term(sigma_r, g.c_r3, g.eps_r)
-            u_rpt = float(st.heading_pt) * heading_predefined_term(sigma_r, g.p_r, g.T_cr,
-                                                                    g.gamma_r)
+            if st.heading_pt:  # (finite: 0 times it is exactly 0 for the laws without it)
+                u_rpt = heading_predefined_term(sigma_r, g.p_r, g.T_cr, g.gamma_r, dv.scale_r)
             if st.heading_pr:
                 u_rpr, rho, lam = prescribed_term(sigma_r, e, t, g.c_r4, g.rho_0, g.rho_ss,
                                                   g.a_r, g.kappa_r, g.zeta_max)

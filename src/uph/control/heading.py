@@ -22,7 +22,9 @@ from uph.jit import kernel
 
 @kernel
 def second_order_surface(e: float, de: float, dde: float, k_r1: float, k_r2: float,
-                         alpha_1: float, alpha_2: float, eps0: float) -> float:
+                         alpha_1: float, alpha_2: float, eps0: float,
+                         reg_1: tuple[float, float] | None = None,
+                         reg_2: tuple[float, float] | None = None) -> float:
     """sigma_r = e'' + k_r2 sig^alpha_2(e') + k_r1 sig^alpha_1(e), eq (47), C1-regularised.
 
     Parameters
@@ -43,15 +45,20 @@ def second_order_surface(e: float, de: float, dde: float, k_r1: float, k_r2: flo
         Surface exponent on e', Table 4.
     eps0 : float
         Half-width of the C1-regularised region of sig^a (E-F7a).
+    reg_1, reg_2 : (float, float), optional
+        :func:`uph.control.terms.sig_reg_coefficients` of alpha_1 and alpha_2 (computed
+        per call if omitted).
     """
-    return dde + k_r2 * sig_reg(de, alpha_2, eps0) + k_r1 * sig_reg(e, alpha_1, eps0)
+    return (dde + k_r2 * sig_reg(de, alpha_2, eps0, reg_2)
+            + k_r1 * sig_reg(e, alpha_1, eps0, reg_1))
 
 
 @kernel
 def second_order_equivalent(sigma: float, e: float, de: float, dde: float,
                             psi_d_dddot: float, F_r: float, c_r1: float, c_r2: float,
                             k_r1: float, k_r2: float, alpha_1: float, alpha_2: float,
-                            eps0: float) -> float:
+                            eps0: float, reg_1: tuple[float, float] | None = None,
+                            reg_2: tuple[float, float] | None = None) -> float:
     """u_req of eq (51), corrected (E-F5, E-F6) [rad/s^3].
 
     u_req = c_r1 s + c_r2 sig^1/2(s) + psi_d''' + k_r2 s'_a2(e') e'' + k_r1 s'_a1(e) e' - F_r,
@@ -85,10 +92,13 @@ def second_order_equivalent(sigma: float, e: float, de: float, dde: float,
         Surface exponent on e', Table 4.
     eps0 : float
         Half-width of the C1-regularised region of sig^a (E-F7a).
+    reg_1, reg_2 : (float, float), optional
+        :func:`uph.control.terms.sig_reg_coefficients` of alpha_1 and alpha_2 (computed
+        per call if omitted).
     """
     return (c_r1 * sigma + c_r2 * sig(sigma, 0.5) + psi_d_dddot
-            + k_r2 * sig_reg_prime(de, alpha_2, eps0) * dde
-            + k_r1 * sig_reg_prime(e, alpha_1, eps0) * de - F_r)
+            + k_r2 * sig_reg_prime(de, alpha_2, eps0, reg_2) * dde
+            + k_r1 * sig_reg_prime(e, alpha_1, eps0, reg_1) * de - F_r)
 
 
 @kernel
@@ -185,7 +195,8 @@ def robust_term(sigma: float, c_r3: float, eps_r: float) -> float:
 
 
 @kernel
-def heading_predefined_term(sigma: float, p_r: float, T_cr: float, gamma_r: float) -> float:
+def heading_predefined_term(sigma: float, p_r: float, T_cr: float, gamma_r: float,
+                            scale: float | None = None) -> float:
     """u_rpt of eq (53).
 
     Parameters
@@ -198,12 +209,15 @@ def heading_predefined_term(sigma: float, p_r: float, T_cr: float, gamma_r: floa
         Heading predefined settling-time bound [s].
     gamma_r : float
         Heading predefined-time exponent gamma_r (effective, eq (58)).
+    scale : float, optional
+        :func:`uph.control.terms.predefined_time_scale` of ``gamma_r`` (computed if omitted).
     """
-    return predefined_time_term(sigma, p_r, T_cr, gamma_r)
+    return predefined_time_term(sigma, p_r, T_cr, gamma_r, scale)
 
 
 @kernel
-def first_order_surface(e: float, de: float, k_r2: float, alpha_2: float, eps0: float) -> float:
+def first_order_surface(e: float, de: float, k_r2: float, alpha_2: float, eps0: float,
+                        reg_2: tuple[float, float] | None = None) -> float:
     """sigma_1 = e' + k_r2 sig^alpha_2(e): the TSMC_1st surface (E-F10, not in the paper).
 
     Parameters
@@ -218,14 +232,18 @@ def first_order_surface(e: float, de: float, k_r2: float, alpha_2: float, eps0: 
         Surface exponent on e', Table 4.
     eps0 : float
         Half-width of the C1-regularised region of sig^a (E-F7a).
+    reg_2 : (float, float), optional
+        :func:`uph.control.terms.sig_reg_coefficients` of alpha_2 (computed per call if
+        omitted).
     """
-    return de + k_r2 * sig_reg(e, alpha_2, eps0)
+    return de + k_r2 * sig_reg(e, alpha_2, eps0, reg_2)
 
 
 @kernel
 def first_order_acceleration(sigma1: float, e: float, de: float, psi_d_ddot: float, f_r: float,
                              c_r1: float, c_r2: float, c_r3: float, k_r2: float,
-                             alpha_2: float, eps_r: float, eps0: float) -> float:
+                             alpha_2: float, eps_r: float, eps0: float,
+                             reg_2: tuple[float, float] | None = None) -> float:
     """Yaw acceleration TSMC_1st asks of the rudder, designed on (39) ignoring the lag.
 
     c_r1 s + c_r2 sig^1/2(s) + psi_d'' - f_r + k_r2 s'_a2(e) e' + c_r3 s/(|s| + eps_r);
@@ -257,6 +275,10 @@ def first_order_acceleration(sigma1: float, e: float, de: float, psi_d_ddot: flo
         Boundary-layer width of the heading robust term.
     eps0 : float
         Half-width of the C1-regularised region of sig^a (E-F7a).
+    reg_2 : (float, float), optional
+        :func:`uph.control.terms.sig_reg_coefficients` of alpha_2 (computed per call if
+        omitted).
     """
     return (c_r1 * sigma1 + c_r2 * sig(sigma1, 0.5) + psi_d_ddot - f_r
-            + k_r2 * sig_reg_prime(e, alpha_2, eps0) * de + c_r3 * boundary_layer(sigma1, eps_r))
+            + k_r2 * sig_reg_prime(e, alpha_2, eps0, reg_2) * de
+            + c_r3 * boundary_layer(sigma1, eps_r))

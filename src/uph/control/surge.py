@@ -54,7 +54,8 @@ def surge_coupling(v: float, w: float, p: float, q: float, r: float, x_g: float,
 @kernel
 def surge_law(sigma_u: float, e_u: float, ud_dot: float, f_u: float, c_u1: float, c_u2: float,
               c_u3: float, k_u1: float, k_u2: float, eps_u: float, use_pt: float, p_u: float,
-              T_cu: float, gamma_u: float) -> tuple[float, float, float]:
+              T_cu: float, gamma_u: float, scale: float | None = None
+              ) -> tuple[float, float, float]:
     """The three acceleration terms of the surge law, eqs (30)-(32) [m/s^2].
 
     Parameters
@@ -87,6 +88,8 @@ def surge_law(sigma_u: float, e_u: float, ud_dot: float, f_u: float, c_u1: float
         Surge predefined settling-time bound [s].
     gamma_u : float
         Surge predefined-time exponent gamma_u (effective, eq (36)).
+    scale : float, optional
+        :func:`uph.control.terms.predefined_time_scale` of ``gamma_u`` (computed if omitted).
 
     Returns
     -------
@@ -96,5 +99,7 @@ def surge_law(sigma_u: float, e_u: float, ud_dot: float, f_u: float, c_u1: float
     u_eq = (c_u1 * sigma_u + c_u2 * sig(sigma_u, 0.5) + ud_dot - f_u
             + surge_integrand(e_u, k_u1, k_u2))
     u_rob = c_u3 * boundary_layer(sigma_u, eps_u)
-    u_pt = use_pt * predefined_time_term(sigma_u, p_u, T_cu, gamma_u)
+    u_pt = 0.0  # (the term is finite: use_pt * it is exactly 0 when use_pt = 0)
+    if use_pt != 0.0:
+        u_pt = use_pt * predefined_time_term(sigma_u, p_u, T_cu, gamma_u, scale)
     return u_eq, u_rob, u_pt

@@ -27,7 +27,25 @@ def sig(x: float, a: float) -> float:
 
 
 @kernel
-def sig_reg(x: float, a: float, eps0: float) -> float:
+def sig_reg_coefficients(a: float, eps0: float) -> tuple[float, float]:
+    """(l1, l2) of :func:`sig_reg`: l1 = (2 - a) eps0^(a-1), l2 = (a - 1) eps0^(a-2) (E-F7a).
+
+    Constants of a controller: the laws take them precomputed (two ``pow`` calls fewer per
+    use, a measurable part of a tick), the same numbers as computed here.
+
+    Parameters
+    ----------
+    a : float
+        Exponent, 0 < a < 1.
+    eps0 : float
+        Half-width of the C1-regularised region of sig^a (E-F7a).
+    """
+    return (2.0 - a) * eps0 ** (a - 1.0), (a - 1.0) * eps0 ** (a - 2.0)
+
+
+@kernel
+def sig_reg(x: float, a: float, eps0: float, coeffs: tuple[float, float] | None = None
+            ) -> float:
     """C1-regularised sig^a (E-F7a).
 
     sig^a(x) for |x| >= eps0, and l1 x + l2 sig^2(x) inside, with
@@ -42,17 +60,22 @@ def sig_reg(x: float, a: float, eps0: float) -> float:
         Exponent, 0 < a < 1.
     eps0 : float
         Half-width of the C1-regularised region of sig^a (E-F7a).
+    coeffs : (float, float), optional
+        (l1, l2) precomputed by :func:`sig_reg_coefficients` (computed here if omitted).
     """
     ax = abs(x)
     if ax >= eps0:
         return sig(x, a)
-    l1 = (2.0 - a) * eps0 ** (a - 1.0)
-    l2 = (a - 1.0) * eps0 ** (a - 2.0)
+    if coeffs is None:
+        l1, l2 = sig_reg_coefficients(a, eps0)
+    else:
+        l1, l2 = coeffs
     return l1 * x + l2 * x * ax
 
 
 @kernel
-def sig_reg_prime(x: float, a: float, eps0: float) -> float:
+def sig_reg_prime(x: float, a: float, eps0: float,
+                  coeffs: tuple[float, float] | None = None) -> float:
     """Exact derivative of :func:`sig_reg`: a |x|^(a-1) outside, l1 + 2 l2 |x| inside.
 
     Replaces the singular factor a |e|^(a-1) of eqs (49) and (51) (where the paper also
@@ -66,12 +89,16 @@ def sig_reg_prime(x: float, a: float, eps0: float) -> float:
         Exponent, 0 < a < 1.
     eps0 : float
         Half-width of the C1-regularised region of sig^a (E-F7a).
+    coeffs : (float, float), optional
+        (l1, l2) precomputed by :func:`sig_reg_coefficients` (computed here if omitted).
     """
     ax = abs(x)
     if ax >= eps0:
         return a * ax ** (a - 1.0)
-    l1 = (2.0 - a) * eps0 ** (a - 1.0)
-    l2 = (a - 1.0) * eps0 ** (a - 2.0)
+    if coeffs is None:
+        l1, l2 = sig_reg_coefficients(a, eps0)
+    else:
+        l1, l2 = coeffs
     return l1 + 2.0 * l2 * ax
 
 
@@ -112,7 +139,20 @@ def predefined_time_function(x: float, p: float, T_c: float) -> float:
 
 
 @kernel
-def predefined_time_term(s: float, p: float, T_c: float, gamma: float) -> float:
+def predefined_time_scale(gamma: float) -> float:
+    """(sqrt 2)^(gamma+1), the constant of :func:`predefined_time_term`'s denominator.
+
+    Parameters
+    ----------
+    gamma : float
+        Exponent of sig^gamma(s).
+    """
+    return math.sqrt(2.0) ** (gamma + 1.0)
+
+
+@kernel
+def predefined_time_term(s: float, p: float, T_c: float, gamma: float,
+                         scale: float | None = None) -> float:
     """exp(V^p) sig^gamma(s) / ((sqrt 2)^(gamma+1) p T_c), V = s^2/2, eqs (32) and (53).
 
     Alone it gives V' <= -exp(V^p) V^((gamma+1)/2) / (p T_c) (the (sqrt 2) cancels exactly,
@@ -128,9 +168,15 @@ def predefined_time_term(s: float, p: float, T_c: float, gamma: float) -> float:
         Predefined settling-time bound [s].
     gamma : float
         Exponent of sig^gamma(s).
+    scale : float, optional
+        :func:`predefined_time_scale` of ``gamma`` precomputed (computed here if omitted).
     """
     v = 0.5 * s * s
-    return math.exp(min(v**p, 700.0)) * sig(s, gamma) / (math.sqrt(2.0) ** (gamma + 1.0) * p * T_c)
+    if scale is None:
+        k = predefined_time_scale(gamma)
+    else:
+        k = scale
+    return math.exp(min(v**p, 700.0)) * sig(s, gamma) / (k * p * T_c)
 
 
 @kernel
