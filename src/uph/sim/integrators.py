@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from uph.jit import kernel
+from uph.model.planing_hull import HullData
 from uph.model.plant import (
     MODEL_SAVITSKY,
     PlantConstants,
     calm_environment,
     derivative_into,
 )
-from uph.model.planing_hull import HullData
 
 
 @kernel
