@@ -114,15 +114,19 @@ def test_baselines_are_registered_ids_built_from_the_nominal_parameters() -> Non
         ctrl = build(cid, P)
         assert isinstance(ctrl, CompiledController) and ctrl.id == cid
         assert ctrl.diag_names[:len(common.COMMON_DIAG)] == common.COMMON_DIAG
-    # the factory reads the parameters it is given: a slower rudder, a lower bandwidth
-    # (t_d 0.9 -> 0.8 s keeps 2 zeta w_n I_z above N_r, so K_p = I_z w_n^2 scales as 1/t_d^2)
-    fast = P.replace({"rudder.t_d": 0.8})
-    assert make_pid(fast).constants[pid.K_KP] == pytest.approx(
-        make_pid(P).constants[pid.K_KP] * (0.9 / 0.8) ** 2)
-    # a much slower rudder: the boat's own damping exceeds the target, w_n = N_r/(2 I_z)
-    yaw = yaw_design_model(P)
-    assert make_pid(P.replace({"rudder.t_d": 1.8})).constants[pid.K_KP] == pytest.approx(
-        yaw.I_z * (yaw.N / (2.0 * yaw.I_z)) ** 2)
+    # the factory reads the parameters it is given. On a boat damped less than the target
+    # (the former completion D_66 = 0.358 N m s: 2 zeta w_n I_z = 0.40 > N_r at t_d 0.9 and
+    # 0.8 s) w_n = kappa/t_d, so K_p = I_z w_n^2 scales as 1/t_d^2
+    light = P.replace({"damping.D_66": 0.358})
+    assert make_pid(light.replace({"rudder.t_d": 0.8})).constants[pid.K_KP] == pytest.approx(
+        make_pid(light).constants[pid.K_KP] * (0.9 / 0.8) ** 2)
+    # damped more than the target (a much slower rudder, or the shipped D_66 = 11.93): the
+    # rule raises w_n to N_r/(2 zeta I_z), whatever t_d is
+    for q in (light.replace({"rudder.t_d": 1.8}), P, P.replace({"rudder.t_d": 0.8})):
+        yaw = yaw_design_model(q)
+        assert yaw.N > 2.0 * yaw.I_z * 0.5 / q.rudder.t_d  # this regime
+        assert make_pid(q).constants[pid.K_KP] == pytest.approx(
+            yaw.I_z * (yaw.N / (2.0 * yaw.I_z)) ** 2)
 
 
 def test_bad_knobs_are_one_line_parameter_errors() -> None:
@@ -139,16 +143,23 @@ def test_bad_knobs_are_one_line_parameter_errors() -> None:
     assert make_sta(P, rate_hz=50.0).rate_hz == 50.0  # the default budget runs at 50 Hz
 
 
-def test_pid_gains_follow_the_rule() -> None:
-    c = make_pid(P).constants
-    assert c[pid.K_KP] == pytest.approx(I_Z * W_C**2)
-    assert c[pid.K_KD] == pytest.approx(max(2 * W_C * I_Z - P.damping.D_66, 0.0))
-    assert c[pid.K_KI] == pytest.approx(I_Z * W_C**3 / 10)
+@pytest.mark.parametrize("d66", [0.358, P.damping.D_66])  # damped less / more than the target
+def test_pid_gains_follow_the_rule(d66: float) -> None:
+    q = P.replace({"damping.D_66": d66})
+    c = make_pid(q).constants
+    # w_n = kappa/t_d unless the boat's own damping exceeds 2 zeta w_n I_z (then N_r/(2 I_z))
+    w_n = max(W_C, d66 / (2 * I_Z))
+    assert (w_n == W_C) == (d66 < 2 * W_C * I_Z)
+    # zeta = 1 with the boat's damping: I_z s^2 + (N_r + K_d) s + K_p = I_z (s + w_n)^2
+    assert c[pid.K_KD] >= 0.0
+    np.testing.assert_allclose(np.roots([I_Z, d66 + c[pid.K_KD], c[pid.K_KP]]), -w_n,
+                               rtol=1e-6)
+    assert c[pid.K_KI] == pytest.approx(c[pid.K_KP] * w_n / 10)
     assert c[pid.K_ALPHA] == 0.2
-    g = pid.pid_gains(I_Z, P.damping.D_66, W_C, ki_rule="triple")
-    # triple rule: s^3 I_z + (N_r + K_d) s^2 + K_p s + K_i = I_z (s + w)^3
-    np.testing.assert_allclose(np.roots([I_Z, P.damping.D_66 + g.K_d, g.K_p, g.K_i]),
-                               -W_C, atol=2e-4)
+    g = pid.pid_gains(I_Z, d66, W_C, ki_rule="triple")
+    # triple rule: s^3 I_z + (N_r + K_d) s^2 + K_p s + K_i = I_z (s + w)^3, w >= N_r/(3 I_z)
+    np.testing.assert_allclose(np.roots([I_Z, d66 + g.K_d, g.K_p, g.K_i]),
+                               -max(W_C, d66 / (3 * I_Z)), rtol=1e-3)
 
 
 def test_sta_gains_meet_the_moreno_osorio_condition() -> None:
@@ -190,6 +201,42 @@ def test_adrc_eso_error_poles_are_at_minus_omega_o_with_the_damping_term(a: floa
     if a > 0:  # the brief's gains (a = 0) would misplace them
         B = adrc.adrc_eso_error_matrix(a, *adrc.adrc_eso_gains(omega_o, 0.0))
         assert not np.allclose(_poly(B), np.poly([-omega_o] * 4), rtol=1e-3)
+
+
+def test_adrc_observer_is_never_slower_than_the_boats_yaw_pole() -> None:
+    """w_o = max(5 w_c, a), a = N_r/I_z: the floor acts on the shipped paper boat (a = 33.4
+    1/s), not on physical (a = 2.55) or the former completion (a = 1.0; w_o = 2.78 rad/s);
+    with it every ESO gain is positive and the error poles stay at (s + w_o)^4."""
+    for q, floor_acts in ((P, True), (uph.params.load("physical"), False),
+                          (P.replace({"damping.D_66": 0.358}), False)):
+        yaw = yaw_design_model(q)
+        a = yaw.N / yaw.I_z
+        assert adrc.adrc_observer_floor(q) == pytest.approx(a)
+        gains = make_adrc(q).constants[adrc.K_L1:adrc.K_L4 + 1]
+        omega_o = gains[3] ** 0.25
+        assert omega_o == pytest.approx(max(5 * 0.5 / q.rudder.t_d, a))
+        assert (omega_o == pytest.approx(a)) == floor_acts
+        assert min(gains) > 0
+        np.testing.assert_allclose(_poly(adrc.adrc_eso_error_matrix(a, *gains[:3], gains[3])),
+                                   np.poly([-omega_o] * 4), rtol=1e-9)
+    # below a/2 the gains change sign: l_3 = (w_o^4 - (w_o - a)^4)/a < 0
+    assert adrc.adrc_eso_gains(5 * W_C, 33.4)[2] < 0 < adrc.adrc_eso_gains(16.8, 33.4)[2]
+    with pytest.raises(ParameterError, match="N_r/I_z.*w_o h <= 0.1 at 50 Hz"):
+        make_adrc(P, rate_hz=50.0)  # w_o = 33.4 rad/s needs more than 334 Hz
+
+
+def test_adrc_without_the_floor_loses_the_paper_step() -> None:
+    """The reason for the floor: the same law with w_o = 5 w_c = 2.78 rad/s on the shipped
+    paper boat (a = 33.4 1/s) oscillates with growing amplitude (docs/model.md, adrc)."""
+    yaw = yaw_design_model(P)
+    c = make_adrc(P).constants.copy()
+    c[adrc.K_L1:adrc.K_L4 + 1] = adrc.adrc_eso_gains(5 * W_C, yaw.N / yaw.I_z)
+    slow = CompiledController("adrc", adrc.adrc_kernel, c, np.zeros(adrc.N_STATE),
+                              adrc.DIAG_NAMES, None)
+    run = closed_loop(slow)
+    e = np.array([math.remainder(x, 2 * math.pi) for x in run["psi_d"] - run["psi"]])
+    last = run["t"] >= run["t"][-1] - 10.0
+    assert np.max(np.abs(e[last])) > 5.0 * DEG
 
 
 def test_yaw_eso_estimates_a_constant_disturbance() -> None:
@@ -243,10 +290,11 @@ def test_pid_anti_windup_freezes_the_integral_at_a_limit() -> None:
         _, ns, d = ctrl.step(_started(ctrl, t - h, 0.2), _meas(t, -e, -0.5), ref)
         assert d["limit"] == 1.0
         assert ns[pid.S_EINT] == pytest.approx(0.2 if frozen else 0.2 + h * e, abs=1e-15)
-    # no limit active: it integrates
-    _, ns, d = ctrl.step(_started(ctrl, t - h, 0.2), _meas(t, -0.1, 0.0), ref)
-    assert d["limit"] == 0.0
-    assert ns[pid.S_EINT] == pytest.approx(0.2 + h * 0.1, abs=1e-15)
+    # no limit active (a demand far inside the authority, K_p e << x_delta P_u): it integrates
+    e = 1e-3
+    _, ns, d = ctrl.step(_started(ctrl, t - h, 0.0), _meas(t, -e, 0.0), ref)
+    assert d["limit"] == 0.0 and 0.0 < d["delta_c"] < 0.01 * P.rudder.delta_max
+    assert ns[pid.S_EINT] == pytest.approx(h * e, abs=1e-15)
 
 
 def test_sta_integral_is_frozen_at_a_limit() -> None:
@@ -254,11 +302,19 @@ def test_sta_integral_is_frozen_at_a_limit() -> None:
     ref = np.array([7.7, 0.0, 0.0, 0.0, 0.0, 0.0])
     s = ctrl.initial_state()
     s[common.S_TIME], s[common.S_STARTED] = 0.999, 1.0
-    for x2 in (-1e4, 1e4):  # an acceleration estimate that drives the command to a limit
-        s[sta.S_ESO + common.ESO_X2] = x2
-        _, ns, d = ctrl.step(s, _meas(1.0, 0.0, 0.0), ref)
-        assert d["limit"] == -math.copysign(1.0, x2) and d["limit"] * d["sigma_r"] > 0
+    # the rudder at a stop and a zero acceleration estimate (x2 = -b sin delta): the command
+    # u_r - delta = t_d k_1 |sigma|^(1/2) sgn(sigma) / (b cos delta) points the way sigma asks
+    _, _, d = ctrl.step(s, _meas(1.0, 0.0, 0.0), ref)
+    b = ctrl.constants[common.C_XD] * d["P_u"] / ctrl.constants[common.C_IZ]
+    for stop in (-1.0, 1.0):
+        delta = stop * P.rudder.delta_max
+        s[sta.S_ESO + common.ESO_X2] = -b * math.sin(delta)
+        _, ns, d = ctrl.step(s, _meas(1.0, -0.01 * stop, delta), ref)  # sigma pushes on: frozen
+        assert d["limit"] == stop and d["limit"] * d["sigma_r"] > 0
         assert ns[sta.S_W] == 0.0
+        _, ns, d = ctrl.step(s, _meas(1.0, 0.01 * stop, delta), ref)  # sigma pulls off
+        assert d["limit"] == 0.0 and d["sigma_r"] * stop < 0
+        assert ns[sta.S_W] == pytest.approx(-stop * 1e-3 * ctrl.constants[sta.K_K2])
     s[sta.S_ESO + common.ESO_X2] = 0.0
     _, ns, d = ctrl.step(s, _meas(1.0, -0.01, 0.0), ref)
     assert d["limit"] == 0.0 and d["sigma_r"] > 0

@@ -492,15 +492,14 @@ def test_porpoising_claims_absent_or_not_run():
 
 
 def test_paper_damping_comes_from_the_sway_yaw_model():
-    """Issue 10 item 5: -Y_v, -N_r of the planing sway-yaw model at 15 kn for the paper's boat
-    (scripts/paper_damping.py) are derived and in the brief's band; the shipped paper set
-    still carries the 1 s time-constant completion (docs/model.md sec. 10: not adopted yet)."""
+    """Issue 10 item 5: the paper set's D_22, D_66 are -Y_v, -N_r of the planing sway-yaw
+    model at 15 kn for the paper's boat (scripts/paper_damping.py), in the brief's band, not
+    the former 1 s time constants (docs/model.md sec. 10)."""
     import runpy
 
     script = Path(__file__).resolve().parents[1] / "scripts" / "paper_damping.py"
     d22, d66 = runpy.run_path(str(script))["paper_damping"]()
-    assert d22 == pytest.approx(88.59, rel=1e-3)
-    assert d66 == pytest.approx(11.93, rel=1e-3)
-    assert 5.0 < d66 < 25.0  # the brief's -9 to -21 N m s band, widened
     p = uph.params.load("paper")
-    assert (p.damping.D_22, p.damping.D_66) == (31.2, 0.358)
+    assert p.damping.D_22 == pytest.approx(d22, rel=1e-3)
+    assert p.damping.D_66 == pytest.approx(d66, rel=1e-3)
+    assert 5.0 < d66 < 25.0  # the brief's -9 to -21 N m s band, widened

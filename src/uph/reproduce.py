@@ -88,9 +88,9 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
     ("paper model: D_q (C_f = 0.8) acts on heading through one fitted gain kappa_c; physical "
      "model: nothing is injected, heave and pitch follow Savitsky/Faltinsen planing forces at "
      "the instantaneous state and porpoising emerges (issue 10).", "paper-vs-physical"),
-    ("paper model: sway and yaw damping D_22 = 31.2 N s/m, D_66 = 0.358 N m s (1 s time "
-     "constants, notes 2.K); the planing sway-yaw model's 88.6 and 11.9 at 15 kn are derived "
-     "but not adopted yet (docs/model.md sec. 10).", "paper-damping"),
+    ("paper model: sway and yaw damping D_22 = 88.6 N s/m, D_66 = 11.9 N m s from the "
+     "planing sway-yaw model at 15 kn (LCG read as 1.47 ft; was 31.2 and 0.358, 1 s time "
+     "constants); kappa_c refitted with it.", "paper-damping"),
     ("Heading law (51) with three signs corrected; (62) with +c_r4|Lambda| as its proof "
      "needs.", "e-f6-heading-law"),
     ("alpha_1 = 9/23 and alpha_2 = 9/16 (swapped in Table 4, eq 48); kappa_r = 50 deg.",
@@ -112,7 +112,7 @@ SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]]
         ("rudder.t_d", 0.5), ("rudder.t_d", 1.8),
         ("disturbance.heading_coupling", lambda p: 0.5 * p.disturbance.heading_coupling),
         ("disturbance.heading_coupling", lambda p: 1.5 * p.disturbance.heading_coupling),
-        ("damping.D_66", 7.95), ("damping.D_66", 11.93), ("damping.D_66", 19.9),
+        ("damping.D_66", 0.358), ("damping.D_66", 7.95), ("damping.D_66", 19.9),
         *_READINGS,
     ),
     "physical": (
@@ -124,9 +124,9 @@ SENSITIVITY: dict[str, tuple[tuple[str, float | str | Callable[[Params], float]]
 }
 """The least certain completions at the ends of their plausible ranges, and the other
 readings of the paper (values in the parameter files' units; docs/model.md#sensitivity).
-``paper``: D_66 at the sway-yaw model's values for 10, 15 and 25 kn (7.95, 11.93,
-19.9 N m s) in place of the 1 s time-constant completion 0.358 (kappa_c not refitted).
-``physical`` runs on :data:`SENSITIVITY_SCENARIO`
+``paper``: D_66 at the sway-yaw model's values for 10 and 25 kn (7.95, 19.9 N m s) and the
+former 1 s time-constant completion (0.358) in place of the adopted 11.93 (kappa_c not
+refitted). ``physical`` runs on :data:`SENSITIVITY_SCENARIO`
 (real porpoising), where its yaw damping and pitch stiffness come from the hydrodynamics
 (``damping.D_66``, ``restoring.K_55`` do not act): the fin area and the CG position instead."""
 

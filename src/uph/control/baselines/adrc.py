@@ -20,7 +20,15 @@ l_1 = 4 w_o - a, l_2 = 6 w_o^2 - a l_1, l_3 = 4 w_o^3 - a l_2, l_4 = w_o^4 (the 
     u_0 = w_c^3 wrap(psi_d - z_1) + 3 w_c^2 (psi_d' - z_2) + 3 w_c (psi_d'' - z_3) + psi_d'''
     u_r = U(u_0 - z_4)       (lag inversion with psi'' = z_3)
 
-Closed-loop poles (exact model) at -w_c (x3) and -w_o (x4); w_c = kappa/t_d, w_o = 5 w_c.
+Closed-loop poles (exact model) at -w_c (x3) and -w_o (x4); w_c = kappa/t_d,
+w_o = max(5 w_c, a): the observer is never slower than the boat's own yaw pole
+1/T = a = N_r/I_z (Gao 2003: the ESO bandwidth is set above the dynamics it has to track,
+the controller's and the plant's). With w_o < a/2 the gains above change sign
+(l_3 = (w_o^4 - (w_o - a)^4)/a < 0) and grow like a^3, and the repeated poles (s + w_o)^4
+are then so ill-conditioned that the one-tick delay of the prediction-form ESO moves them
+into the right half-plane: on the ``paper`` boat (a = 33.4 1/s, w_o = 2.78 rad/s) the
+discrete loop has a pole pair at +0.026 1/s and the paper-step heading oscillates with
+growing amplitude (docs/model.md, ``adrc``).
 The textbook form (phi = b_0 u, lumping the lag into f) is not offered: the brief finds it
 leaves a slow pole at 0.05-0.18 w_c.
 """
@@ -89,6 +97,24 @@ def adrc_eso_gains(omega_o: float, a: float) -> tuple[float, float, float, float
     l2 = 6.0 * omega_o**2 - a * l1
     l3 = 4.0 * omega_o**3 - a * l2
     return l1, l2, l3, omega_o**4
+
+
+def adrc_observer_floor(p: Params) -> float:
+    """The lowest ESO bandwidth ``adrc`` allows: the boat's own yaw pole a = N_r/I_z [1/s].
+
+    Parameters
+    ----------
+    p : Params
+        Nominal parameters (the design model :func:`uph.model.nomoto.yaw_design_model`).
+
+    Examples
+    --------
+    >>> import uph
+    >>> round(adrc_observer_floor(uph.params.load("paper")), 1)  # D_66 11.93 / I_z 0.3575
+    33.4
+    """
+    yaw = yaw_design_model(p)
+    return yaw.N / yaw.I_z
 
 
 def adrc_eso_error_matrix(a: float, l1: float, l2: float, l3: float, l4: float) -> np.ndarray:
@@ -182,16 +208,16 @@ def make_adrc(p: Params, *, kappa: float = DEFAULT_KAPPA,
     kappa : float
         Controller bandwidth w_c = kappa / t_d (default 0.5).
     observer_ratio : float
-        ESO bandwidth w_o = observer_ratio w_c (default 5).
+        ESO bandwidth w_o = max(observer_ratio w_c, N_r/I_z) (default ratio 5).
     surge_pt : bool
         Surge PTSMC (29) instead of the default TSMC (38).
     rate_hz : float, optional
         Tick rate; ``controller.rate_hz`` of ``p`` if None.
     """
     omega_c = bandwidth(p, kappa)
-    omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
-    yaw = yaw_design_model(p)
-    a = yaw.N / yaw.I_z
+    a = adrc_observer_floor(p)
+    omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz, floor=a,
+                                 floor_name="w_o = N_r/I_z (adrc's floor, the boat's yaw pole)")
     constants = np.array([*common_constants(p, surge_pt), omega_c, *adrc_eso_gains(omega_o, a)])
     assert len(constants) == N_CONST
     return CompiledController("adrc", adrc_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,

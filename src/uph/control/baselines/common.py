@@ -107,8 +107,10 @@ def bandwidth(p: Params, kappa: float = DEFAULT_KAPPA) -> float:
     return positive("kappa", kappa, 0.0, 10.0) / p.rudder.t_d
 
 
-def observer_bandwidth(p: Params, kappa: float, ratio: float, rate_hz: float | None) -> float:
-    """w_o = ratio x kappa / t_d [rad/s], checked against the forward-Euler bound w_o h <= 0.1.
+def observer_bandwidth(p: Params, kappa: float, ratio: float, rate_hz: float | None,
+                       floor: float = 0.0, floor_name: str = "floor") -> float:
+    """w_o = max(ratio x kappa / t_d, floor) [rad/s], checked against the forward-Euler bound
+    w_o h <= 0.1.
 
     Parameters
     ----------
@@ -117,11 +119,17 @@ def observer_bandwidth(p: Params, kappa: float, ratio: float, rate_hz: float | N
         Bandwidth budget and observer-to-controller ratio.
     rate_hz : float or None
         Tick rate (``controller.rate_hz`` of ``p`` if None), h = 1/rate_hz.
+    floor : float
+        Lowest observer bandwidth the law allows [rad/s] (``adrc``: the boat's own yaw pole
+        N_r/I_z, :func:`uph.control.baselines.adrc.adrc_observer_floor`); 0 for none.
+    floor_name : str
+        What the floor is, for the error message.
     """
-    omega_o = positive("observer_ratio", ratio) * bandwidth(p, kappa)
+    omega_o = max(positive("observer_ratio", ratio) * bandwidth(p, kappa), float(floor))
     rate = p.controller.rate_hz if rate_hz is None else positive("rate_hz", rate_hz)
     if omega_o / rate > 0.1:
-        raise ParameterError(f"observer_ratio * kappa / t_d = {omega_o:g} rad/s: allowed "
+        what = "observer_ratio * kappa / t_d" if omega_o > floor else floor_name
+        raise ParameterError(f"{what} = {omega_o:g} rad/s: allowed "
                              f"w_o h <= 0.1 at {rate:g} Hz (w_o <= {0.1 * rate:g} rad/s)")
     return omega_o
 
