@@ -109,8 +109,17 @@ def step_runs():
             for cid in PAPER_CONTROLLERS}
 
 
+def _swings(e: np.ndarray, level: float) -> int:
+    """Alternations of e between > +level and < -level."""
+    side = np.where(e > level, 1, np.where(e < -level, -1, 0))
+    side = side[side != 0]
+    return int(np.count_nonzero(np.diff(side)))
+
+
 @pytest.mark.parametrize("cid", ["tsmc-2nd", "ptsmc-2nd", "pptsmc-2nd"])
 def test_second_order_heading_laws_settle(step_runs, cid):
+    """A stable response (Fig. 7a): into the 2 % band, at most one swing past the target
+    (TSMC_1st's sustained oscillation makes dozens) and never beyond the step itself."""
     ds = step_runs[cid]
     t, e = ds.time.values, ds.heading_error.values
     assert e[0] == pytest.approx(30 * DEG)
@@ -118,22 +127,41 @@ def test_second_order_heading_laws_settle(step_runs, cid):
     assert np.all(np.abs(e[t >= 15.0]) < band)
     settle = uph.analysis.settling_time(t, e, band)
     assert settle is not None and settle < 15.0
-    overshoot = max(0.0, -float(e.min()))  # e = psi_d - psi goes negative past the target
-    assert overshoot < 5 * DEG
+    assert _swings(e, band) <= 1
+    assert np.abs(e).max() <= e[0]
     assert np.all(np.isfinite(ds.nu.values))
 
 
-def test_first_order_heading_law_oscillates(step_runs):
-    """TSMC_1st ignores the rudder lag and keeps oscillating (Fig. 7, E-F10)."""
-    ds = step_runs["tsmc-1st"]
-    t, e = ds.time.values, ds.heading_error.values
-    tail = e[t >= 40.0]
-    assert np.abs(tail).max() > 2 * DEG
-    # sustained swings across zero: alternations between e > +1 deg and e < -1 deg
-    level = np.where(tail > DEG, 1, np.where(tail < -DEG, -1, 0))
-    level = level[level != 0]
-    assert np.count_nonzero(np.diff(level)) >= 6
-    assert uph.analysis.settling_time(t, e, 0.02 * 30 * DEG) is None
+def test_predefined_time_law_is_faster_and_no_less_stable(step_runs):
+    """Fig. 7b/c: PTSMC_2nd responds faster than TSMC_2nd (settling into the 2 % band) and
+    overshoots no more (e = psi_d - psi goes negative past the target)."""
+    band = 0.02 * 30 * DEG
+    settle, overshoot = {}, {}
+    for cid in ("tsmc-2nd", "ptsmc-2nd"):
+        t, e = step_runs[cid].time.values, step_runs[cid].heading_error.values
+        settle[cid] = uph.analysis.settling_time(t, e, band)
+        overshoot[cid] = max(0.0, -float(e.min()))
+    assert settle["ptsmc-2nd"] < settle["tsmc-2nd"]
+    assert overshoot["ptsmc-2nd"] <= overshoot["tsmc-2nd"] * (1 + 1e-3)
+
+
+def test_first_order_heading_law_oscillates_unless_the_hull_damps_it(step_runs):
+    """TSMC_1st ignores the rudder lag (Fig. 7, E-F10). On a boat with as little yaw damping as
+    the laws' model (D_66 = 0.358 N m s, the former 1 s completion) it keeps oscillating; the
+    shipped hull's damping (11.93 N m s, the sway-yaw model) damps it out (docs/model.md
+    sec. 10: Fig. 7's claim partial)."""
+    light = uph.simulate("paper-step", controller="tsmc-1st", model="paper", duration=60.0,
+                         overrides={"damping.D_66": 0.358})
+    for ds, oscillates in ((light, True), (step_runs["tsmc-1st"], False)):
+        t, e = ds.time.values, ds.heading_error.values
+        tail = e[t >= 40.0]
+        if oscillates:  # sustained swings: alternations between e > +1 deg and e < -1 deg
+            assert np.abs(tail).max() > 2 * DEG
+            assert _swings(tail, DEG) >= 6
+        else:
+            assert np.abs(tail).max() < 0.01 * DEG
+        settles = uph.analysis.settling_time(t, e, 0.02 * 30 * DEG) is not None
+        assert settles != oscillates
 
 
 def test_ptsmc_surge_settles_faster_than_tsmc(step_runs):
