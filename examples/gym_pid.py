@@ -4,9 +4,13 @@
     python examples/gym_pid.py
 
 The policy sees only the observation vector (heading error e and its rate e', both SI) and
-commands the rudder; the environment's surge law holds 15 kn. The gains are for the
-``paper`` model, whose yaw responds strongly to the thrust-vectored rudder: a few
-milliradians of rudder per radian of error.
+commands the rudder; the environment's surge law holds 15 kn. The gains come from the boat's
+first-order yaw model (``uph.model.nomoto.yaw_design_model``): the ``paper`` boat's yaw time
+constant T = I_z/N = 0.03 s is far below the rudder lag t_d = 0.9 s, so its heading answers
+the rudder as K/(s (t_d s + 1)), K = x_delta T_15/N the turn rate per radian of rudder
+(T_15 = R(15 kn) of eq (64), the straight-run thrust). KD = KP t_d puts the PD zero on the
+lag, KP = w_c/K closes the loop at w_c = 0.5/t_d (the baselines' budget) and KI = KP w_c/10
+(Fossen's T_i = 10/w_n).
 """
 
 from __future__ import annotations
@@ -15,12 +19,24 @@ import gymnasium
 import numpy as np
 
 import uph.envs  # noqa: F401  (registers the uph environments)
-from uph.units import DEG
+from uph.model.nomoto import yaw_design_model
+from uph.params import Params
+from uph.units import DEG, KNOT
 
-KP, KI, KD = 0.01, 0.001, 0.01
-"""Rudder [rad] per rad of error, per rad s of its integral, per rad/s of its rate."""
+SPEED = 15.0 * KNOT
+"""The speed the environment's surge law holds [m/s]."""
 I_BAND = 2.0 * DEG
 """Anti-windup: the integral runs only while |e| is below this [rad]."""
+
+
+def pid_gains(p: Params, kappa: float = 0.5) -> tuple[float, float, float]:
+    """(KP, KI, KD): rudder [rad] per rad of error, per rad s of its integral, per rad/s of
+    its rate, by the rule of the module docstring."""
+    yaw = yaw_design_model(p)
+    K = yaw.x_delta * (p.resistance.R_1 * SPEED - p.resistance.R_0) / yaw.N
+    w_c = kappa / p.rudder.t_d
+    KP = w_c / K
+    return KP, KP * w_c / 10.0, KP * p.rudder.t_d
 
 
 def main(duration: float = 30.0, seed: int = 0) -> dict[str, float]:
@@ -33,6 +49,7 @@ def main(duration: float = 30.0, seed: int = 0) -> dict[str, float]:
     obs, _ = env.reset(seed=seed)
     h = 1.0 / env.unwrapped.control_rate_hz
     delta_max = env.unwrapped.params.rudder.delta_max
+    KP, KI, KD = pid_gains(env.unwrapped.params)
     integral = itae = ret = max_e = t = 0.0
     done = False
     while not done:
