@@ -138,9 +138,12 @@ def test_bad_knobs_are_one_line_parameter_errors() -> None:
         make_adrc(P, observer_ratio=0.0)
     with pytest.raises(ParameterError, match="k2_rule"):
         make_sta(P, k2_rule="x")
-    with pytest.raises(ParameterError, match="w_o h <= 0.1 at 50 Hz"):
-        make_sta(P, kappa=2.0, rate_hz=50.0)  # w_o = 11 rad/s, w_o h = 0.22
-    assert make_sta(P, rate_hz=50.0).rate_hz == 50.0  # the default budget runs at 50 Hz
+    physical = uph.params.load("physical")  # a = 2.55 1/s: the budget sets w_o
+    with pytest.raises(ParameterError, match="observer_ratio.*w_o h <= 0.1 at 50 Hz"):
+        make_sta(physical, kappa=2.0, rate_hz=50.0)  # w_o = 11 rad/s, w_o h = 0.22
+    assert make_sta(physical, rate_hz=50.0).rate_hz == 50.0  # the default budget runs at 50 Hz
+    with pytest.raises(ParameterError, match="N_r/I_z.*w_o h <= 0.1 at 50 Hz"):
+        make_sta(P, rate_hz=50.0)  # the paper boat's yaw pole, 33.4 rad/s, needs > 334 Hz
 
 
 @pytest.mark.parametrize("d66", [0.358, P.damping.D_66])  # damped less / more than the target
@@ -203,22 +206,26 @@ def test_adrc_eso_error_poles_are_at_minus_omega_o_with_the_damping_term(a: floa
         assert not np.allclose(_poly(B), np.poly([-omega_o] * 4), rtol=1e-3)
 
 
-def test_adrc_observer_is_never_slower_than_the_boats_yaw_pole() -> None:
-    """w_o = max(5 w_c, a), a = N_r/I_z: the floor acts on the shipped paper boat (a = 33.4
-    1/s), not on physical (a = 2.55) or the former completion (a = 1.0; w_o = 2.78 rad/s);
-    with it every ESO gain is positive and the error poles stay at (s + w_o)^4."""
+def test_observers_are_never_slower_than_the_boats_yaw_pole() -> None:
+    """w_o = max(5 w_c, a), a = N_r/I_z, for every baseline's observer: the floor acts on the
+    shipped paper boat (a = 33.4 1/s), not on physical (a = 2.55) or the former completion
+    (a = 1.0; w_o = 2.78 rad/s); with it adrc's ESO gains are all positive and its error
+    poles stay at (s + w_o)^4."""
     for q, floor_acts in ((P, True), (uph.params.load("physical"), False),
                           (P.replace({"damping.D_66": 0.358}), False)):
         yaw = yaw_design_model(q)
         a = yaw.N / yaw.I_z
-        assert adrc.adrc_observer_floor(q) == pytest.approx(a)
+        assert common.observer_floor(q) == pytest.approx(a)
+        omega_o = max(5 * 0.5 / q.rudder.t_d, a)
+        assert (omega_o == a) == floor_acts
         gains = make_adrc(q).constants[adrc.K_L1:adrc.K_L4 + 1]
-        omega_o = gains[3] ** 0.25
-        assert omega_o == pytest.approx(max(5 * 0.5 / q.rudder.t_d, a))
-        assert (omega_o == pytest.approx(a)) == floor_acts
+        assert gains[3] ** 0.25 == pytest.approx(omega_o)
         assert min(gains) > 0
         np.testing.assert_allclose(_poly(adrc.adrc_eso_error_matrix(a, *gains[:3], gains[3])),
                                    np.poly([-omega_o] * 4), rtol=1e-9)
+        for ctrl, first in ((make_sta(q), sta.K_L1), (make_tsmc_dob(q), tsmc_dob.K_L1)):
+            assert tuple(ctrl.constants[first:first + 3]) == pytest.approx(
+                common.yaw_eso_gains(omega_o))
     # below a/2 the gains change sign: l_3 = (w_o^4 - (w_o - a)^4)/a < 0
     assert adrc.adrc_eso_gains(5 * W_C, 33.4)[2] < 0 < adrc.adrc_eso_gains(16.8, 33.4)[2]
     with pytest.raises(ParameterError, match="N_r/I_z.*w_o h <= 0.1 at 50 Hz"):

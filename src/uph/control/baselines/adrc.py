@@ -22,8 +22,9 @@ l_1 = 4 w_o - a, l_2 = 6 w_o^2 - a l_1, l_3 = 4 w_o^3 - a l_2, l_4 = w_o^4 (the 
 
 Closed-loop poles (exact model) at -w_c (x3) and -w_o (x4); w_c = kappa/t_d,
 w_o = max(5 w_c, a): the observer is never slower than the boat's own yaw pole
-1/T = a = N_r/I_z (Gao 2003: the ESO bandwidth is set above the dynamics it has to track,
-the controller's and the plant's). With w_o < a/2 the gains above change sign
+1/T = a = N_r/I_z (:func:`uph.control.baselines.common.observer_floor`; Gao 2003: the ESO
+bandwidth is set above the dynamics it has to track). Here it is a stability condition: with
+w_o < a/2 the gains above change sign
 (l_3 = (w_o^4 - (w_o - a)^4)/a < 0) and grow like a^3, and the repeated poles (s + w_o)^4
 are then so ill-conditioned that the one-tick delay of the prediction-form ESO moves them
 into the right half-plane: on the ``paper`` boat (a = 33.4 1/s, w_o = 2.78 rad/s) the
@@ -97,24 +98,6 @@ def adrc_eso_gains(omega_o: float, a: float) -> tuple[float, float, float, float
     l2 = 6.0 * omega_o**2 - a * l1
     l3 = 4.0 * omega_o**3 - a * l2
     return l1, l2, l3, omega_o**4
-
-
-def adrc_observer_floor(p: Params) -> float:
-    """The lowest ESO bandwidth ``adrc`` allows: the boat's own yaw pole a = N_r/I_z [1/s].
-
-    Parameters
-    ----------
-    p : Params
-        Nominal parameters (the design model :func:`uph.model.nomoto.yaw_design_model`).
-
-    Examples
-    --------
-    >>> import uph
-    >>> round(adrc_observer_floor(uph.params.load("paper")), 1)  # D_66 11.93 / I_z 0.3575
-    33.4
-    """
-    yaw = yaw_design_model(p)
-    return yaw.N / yaw.I_z
 
 
 def adrc_eso_error_matrix(a: float, l1: float, l2: float, l3: float, l4: float) -> np.ndarray:
@@ -215,9 +198,9 @@ def make_adrc(p: Params, *, kappa: float = DEFAULT_KAPPA,
         Tick rate; ``controller.rate_hz`` of ``p`` if None.
     """
     omega_c = bandwidth(p, kappa)
-    a = adrc_observer_floor(p)
-    omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz, floor=a,
-                                 floor_name="w_o = N_r/I_z (adrc's floor, the boat's yaw pole)")
+    omega_o = observer_bandwidth(p, kappa, observer_ratio, rate_hz)
+    yaw = yaw_design_model(p)
+    a = yaw.N / yaw.I_z
     constants = np.array([*common_constants(p, surge_pt), omega_c, *adrc_eso_gains(omega_o, a)])
     assert len(constants) == N_CONST
     return CompiledController("adrc", adrc_kernel, constants, np.zeros(N_STATE), DIAG_NAMES,

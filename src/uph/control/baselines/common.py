@@ -62,7 +62,8 @@ N_DIAG_COMMON = len(COMMON_DIAG)
 DEFAULT_KAPPA = 0.5
 """Bandwidth budget w_c = kappa / t_d (brief Sec. 0 rule)."""
 DEFAULT_OBSERVER_RATIO = 5.0
-"""Observer bandwidth w_o = ratio * w_c (brief Sec. 0 rule, 3-10)."""
+"""Observer bandwidth w_o = ratio * w_c (brief Sec. 0 rule, 3-10), never below the boat's own
+yaw pole N_r/I_z (:func:`observer_floor`)."""
 
 
 def positive(name: str, value: float, low: float = 0.0, high: float = math.inf) -> float:
@@ -107,10 +108,34 @@ def bandwidth(p: Params, kappa: float = DEFAULT_KAPPA) -> float:
     return positive("kappa", kappa, 0.0, 10.0) / p.rudder.t_d
 
 
-def observer_bandwidth(p: Params, kappa: float, ratio: float, rate_hz: float | None,
-                       floor: float = 0.0, floor_name: str = "floor") -> float:
-    """w_o = max(ratio x kappa / t_d, floor) [rad/s], checked against the forward-Euler bound
-    w_o h <= 0.1.
+def observer_floor(p: Params) -> float:
+    """The lowest observer bandwidth a baseline is given: the boat's own yaw pole
+    1/T = N_r/I_z of the design model [rad/s] (docs/model.md, "Heavily damped boats").
+
+    An observer slower than the plant it observes lags the very dynamics it is meant to
+    estimate (Gao 2003: the ESO bandwidth is set above the dynamics to be estimated); for
+    ``adrc`` it is a stability condition (:mod:`uph.control.baselines.adrc`).
+
+    Parameters
+    ----------
+    p : Params
+        Nominal parameters (:func:`uph.model.nomoto.yaw_design_model`).
+
+    Examples
+    --------
+    >>> import uph
+    >>> round(observer_floor(uph.params.load("paper")), 1)  # D_66 11.93 / I_z 0.3575
+    33.4
+    >>> round(observer_floor(uph.params.load("physical")), 2)  # below 5 w_c = 2.78: no effect
+    2.55
+    """
+    yaw = yaw_design_model(p)
+    return yaw.N / yaw.I_z
+
+
+def observer_bandwidth(p: Params, kappa: float, ratio: float, rate_hz: float | None) -> float:
+    """w_o = max(ratio x kappa / t_d, N_r/I_z) [rad/s] (:func:`observer_floor`), checked
+    against the forward-Euler bound w_o h <= 0.1.
 
     Parameters
     ----------
@@ -119,16 +144,14 @@ def observer_bandwidth(p: Params, kappa: float, ratio: float, rate_hz: float | N
         Bandwidth budget and observer-to-controller ratio.
     rate_hz : float or None
         Tick rate (``controller.rate_hz`` of ``p`` if None), h = 1/rate_hz.
-    floor : float
-        Lowest observer bandwidth the law allows [rad/s] (``adrc``: the boat's own yaw pole
-        N_r/I_z, :func:`uph.control.baselines.adrc.adrc_observer_floor`); 0 for none.
-    floor_name : str
-        What the floor is, for the error message.
     """
-    omega_o = max(positive("observer_ratio", ratio) * bandwidth(p, kappa), float(floor))
+    budget = positive("observer_ratio", ratio) * bandwidth(p, kappa)
+    floor = observer_floor(p)
+    omega_o = max(budget, floor)
     rate = p.controller.rate_hz if rate_hz is None else positive("rate_hz", rate_hz)
     if omega_o / rate > 0.1:
-        what = "observer_ratio * kappa / t_d" if omega_o > floor else floor_name
+        what = ("observer_ratio * kappa / t_d" if budget >= floor
+                else "the observer floor N_r/I_z (the boat's yaw pole)")
         raise ParameterError(f"{what} = {omega_o:g} rad/s: allowed "
                              f"w_o h <= 0.1 at {rate:g} Hz (w_o <= {0.1 * rate:g} rad/s)")
     return omega_o

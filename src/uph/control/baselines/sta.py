@@ -184,7 +184,7 @@ def make_sta(p: Params, *, kappa: float = DEFAULT_KAPPA,
     kappa : float
         w_c = kappa / t_d (default 0.5).
     observer_ratio : float
-        Yaw-ESO bandwidth w_o = observer_ratio w_c (default 5).
+        Yaw-ESO bandwidth w_o = max(observer_ratio w_c, N_r/I_z) (default ratio 5).
     L : float, optional
         Bound on the perturbation's derivative [rad/s^4]; default w_c^4 x 1 rad.
     k2_rule : {"moreno-osorio", "levant"}

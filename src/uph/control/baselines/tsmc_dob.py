@@ -18,7 +18,10 @@ observer's psi^'' lags d by about 1/w_o, which alone made the errors in ``paper-
 larger than the built-in's.
 
 Observer bandwidth w_o = observer_ratio x kappa / t_d (5 x 0.5/t_d by default: >= 5 w_c and
->= 3x the paper-sine's 0.157 rad/s). The reaching gains are the paper's, not resized for the
+>= 3x the paper-sine's 0.157 rad/s), never below the boat's own yaw pole N_r/I_z
+(:func:`uph.control.baselines.common.observer_floor`: 33.4 rad/s on the ``paper`` boat, where
+at 2.78 rad/s x3^ lagged the disturbance the boat answers within T = 0.03 s and the heading
+was lost in ``paper-porpoising``). The reaching gains are the paper's, not resized for the
 observer error (the ablation keeps everything but the observer).
 """
 
@@ -167,7 +170,7 @@ def make_tsmc_dob(p: Params, *, kappa: float = DEFAULT_KAPPA,
     kappa : float
         Sets the observer's reference bandwidth w_c = kappa / t_d (default 0.5).
     observer_ratio : float
-        w_o = observer_ratio w_c (default 5).
+        w_o = max(observer_ratio w_c, N_r/I_z) (default ratio 5).
     observer : {"eso", "ndo"}
         The shared 3-state yaw ESO (default) or Chen's NDO with l_0 = w_o.
     acceleration : {"difference", "observer"}
