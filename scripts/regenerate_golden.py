@@ -2,7 +2,7 @@
 a change that is meant to move the numbers; say why in the commit message).
 
 The golden file holds the runs of the paper's controllers and the open-loop actuator test
-(not the conventional baselines) and the claims other than the abstract's, as
+(not the conventional baselines, not the sea runs) and the claims other than the abstract's, as
 tests/test_reproduce.py::test_golden_metrics compares them. ``--out DIR`` keeps the whole
 reproduction there (report, figures, runs) instead of a temporary directory.
 """
@@ -15,6 +15,7 @@ from pathlib import Path
 
 from uph.control import PAPER_CONTROLLERS
 from uph.reproduce import reproduce
+from uph.scenarios.registry import SEA_SCENARIOS
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -25,7 +26,8 @@ if __name__ == "__main__":
         doc = reproduce(args.out or Path(tmp), progress=False)
         wall = time.perf_counter() - t0
     golden = {"runs": [r for r in doc["runs"]
-                       if r["controller"] in (*PAPER_CONTROLLERS, "open-loop")],
+                       if r["controller"] in (*PAPER_CONTROLLERS, "open-loop")
+                       and r["scenario"] not in SEA_SCENARIOS],
               "claims": [c for c in doc["claims"] if not c["id"].startswith("abstract-")]}
     out = Path(__file__).resolve().parents[1] / "tests" / "golden" / "metrics.json"
     out.write_text(json.dumps(golden, indent=2) + "\n", encoding="utf-8")

@@ -25,8 +25,9 @@ def test_physical_design_model_keeps_the_steady_gain_and_pole_time_constant():
     # steady yaw rate per radian of the first-order model equals the sway-yaw pair's
     assert m.x_delta * sy.thrust / m.N == pytest.approx(abs(steady_gain(sy.A, b)), rel=1e-12)
     assert m.T == pytest.approx(sy.time_constants[0], rel=1e-12)
-    # and the plant's own yaw is far more damped than the paper's completion D_66
-    assert m.N > 10 * p.damping.D_66
+    # and the plant's own yaw is far more damped than the former 1 s completion
+    # D_66 = 0.358 N m s (the paper set now takes -N_r of the same sway-yaw model, 11.93)
+    assert m.N > 10 * 0.358
 
 
 def test_steady_gain_matches_a_simulated_linear_response():
