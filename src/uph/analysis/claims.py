@@ -28,16 +28,18 @@ DEPENDS_ON: dict[str, str] = {
     "sliding phase (47) the error ignores c_r4, so u_rpr can only speed up reaching",
     "table5-max-error-ratio": "as table5-itae-ratio",
     "fig11d-within-5deg": "as table5-itae-ratio; PTSMC_2nd's 7.02 deg is the fitted number",
-    "fig11b-tsmc2nd-unstable": "the injected disturbance's size (kappa_c); TSMC_2nd turns "
-    "unstable only at about 3 times the fitted kappa_c",
-    "fig7-tsmc1st-oscillates": "our TSMC_1st design (E-F10: the paper never prints it) and "
-    "t_d = 0.9 s",
+    "fig11b-tsmc2nd-unstable": "the injected disturbance's size (kappa_c): in paper TSMC_2nd's "
+    "max error grows with it (25, 36, 64 deg at 1.5, 2, 3 times the fitted kappa_c)",
+    "fig7-tsmc1st-oscillates": "our TSMC_1st design (E-F10: the paper never prints it), "
+    "t_d = 0.9 s and the hull's yaw damping (paper: D_66 = 11.93 N m s damps it out, with "
+    "the former 0.358 it oscillates)",
     "fig6-surge-ptsmc-faster": "Table 4 surge gains in SI units (E-E4)",
     "fig8-surge-ptsmc-faster": "the step times 0/20/40/60 s (E-G4)",
     "fig9-heading-4x-faster": "the settling criterion (not given); the predefined term only "
     "speeds up reaching sigma = 0, the sliding phase is the same for both laws (notes 2.H)",
     "fig5-rudder-4.5s": "the actuator structure and t_d, which were chosen from this claim",
-    "predefined-time-heading": "gamma_r (Table 4's 0.5 bounds the term alone by 72 s, E-D5)",
+    "predefined-time-heading": "gamma_r (Table 4's 0.5 bounds the term alone by 72 s, E-D5) "
+    "and the yaw damping the laws do not model (paper: 0.49 s with D_66 = 0.358)",
     "predefined-time-surge": "the surge drag left in d_u exceeds c_u3, so sigma_u cannot reach "
     "0 (E-D7, E-E1)",
     "fig10-surge-unchanged": "where D_q acts: it never enters the surge channel in either model",
