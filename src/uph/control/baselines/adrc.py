@@ -20,7 +20,16 @@ l_1 = 4 w_o - a, l_2 = 6 w_o^2 - a l_1, l_3 = 4 w_o^3 - a l_2, l_4 = w_o^4 (the 
     u_0 = w_c^3 wrap(psi_d - z_1) + 3 w_c^2 (psi_d' - z_2) + 3 w_c (psi_d'' - z_3) + psi_d'''
     u_r = U(u_0 - z_4)       (lag inversion with psi'' = z_3)
 
-Closed-loop poles (exact model) at -w_c (x3) and -w_o (x4); w_c = kappa/t_d, w_o = 5 w_c.
+Closed-loop poles (exact model) at -w_c (x3) and -w_o (x4); w_c = kappa/t_d,
+w_o = max(5 w_c, a): the observer is never slower than the boat's own yaw pole
+1/T = a = N_r/I_z (:func:`uph.control.baselines.common.observer_floor`; Gao 2003: the ESO
+bandwidth is set above the dynamics it has to track). Here it is a stability condition: with
+w_o < a/2 the gains above change sign
+(l_3 = (w_o^4 - (w_o - a)^4)/a < 0) and grow like a^3, and the repeated poles (s + w_o)^4
+are then so ill-conditioned that the one-tick delay of the prediction-form ESO moves them
+into the right half-plane: on the ``paper`` boat (a = 33.4 1/s, w_o = 2.78 rad/s) the
+discrete loop has a pole pair at +0.026 1/s and the paper-step heading oscillates with
+growing amplitude (docs/model.md, ``adrc``).
 The textbook form (phi = b_0 u, lumping the lag into f) is not offered: the brief finds it
 leaves a slow pole at 0.05-0.18 w_c.
 """
@@ -182,7 +191,7 @@ def make_adrc(p: Params, *, kappa: float = DEFAULT_KAPPA,
     kappa : float
         Controller bandwidth w_c = kappa / t_d (default 0.5).
     observer_ratio : float
-        ESO bandwidth w_o = observer_ratio w_c (default 5).
+        ESO bandwidth w_o = max(observer_ratio w_c, N_r/I_z) (default ratio 5).
     surge_pt : bool
         Surge PTSMC (29) instead of the default TSMC (38).
     rate_hz : float, optional
