@@ -239,6 +239,7 @@ def test_rigid_body_terms_do_no_work(name, eta, nu, delta):
 
 # ------------------------------------------- physical: Savitsky-Faltinsen planing hull
 
+from uph.model.planing_hull import heave_pitch_load, hull_data_from, wetted_lengths  # noqa: E402
 from uph.model.plant import (  # noqa: E402
     MODEL_SAVITSKY,
     calm_environment,
@@ -306,17 +307,22 @@ def _run(p, kn: float, seconds: float, kick_deg: float = 0.3,  # type: ignore[no
     if not hold_speed:
         X = integrate_plant(x0, pc, dt, int(seconds / dt), thrust=eq.thrust, every=every)
         return np.arange(len(X)) * dt * every, X, eq, pc
-    # a proportional speed hold (200 N per m/s), as the closed loop's surge law would do:
-    # with the thrust fixed, porpoising's extra drag takes the boat off the plane
+    # a PI speed hold (200 N per m/s, 100 N per m), as the closed loop's surge law would do:
+    # with the thrust fixed, porpoising's extra drag takes the boat off the plane; the
+    # integral keeps the mean speed at kn (a P hold alone let it droop to 9.82 kn), so the
+    # cycle is compared with the linear mode at the speed the mode belongs to
     n = int(seconds / dt)
     X = np.zeros((n // every + 1, 13))
     x, scratch, env = x0.copy(), np.zeros((6, 18)), calm_environment()
+    integral = 0.0
     for k in range(n + 1):
         if k % every == 0:
             X[k // every] = x
         if k == n:
             break
-        thrust = eq.thrust + 200.0 * (kn * KNOT - math.hypot(x[6], x[8]))
+        e = kn * KNOT - math.hypot(x[6], x[8])
+        integral += e * dt
+        thrust = eq.thrust + 200.0 * e + 100.0 * integral
         rk4_step(x, k * dt, dt, thrust, 0.0, 0.0, env, pc, scratch)
     return np.arange(len(X)) * dt * every, X, eq, pc
 
@@ -328,8 +334,9 @@ def _dominant_frequency(t: np.ndarray, y: np.ndarray) -> float:
 
 
 def test_unstable_configuration_reaches_a_bounded_limit_cycle():
-    """LCG 0.40 m at 10 kn (linear growth +0.48 /s): a 0.3 deg kick grows into a porpoising
-    limit cycle bounded by the wetted-length nonlinearity, at the linear mode's frequency."""
+    """LCG 0.40 m at 10 kn (linear growth +0.48 /s): a 0.3 deg kick grows at the linear
+    mode's frequency into a porpoising limit cycle bounded by the wetted-length
+    nonlinearity, which runs about 20 % slower than the linear mode (docs/model.md Sec. 9)."""
     t, X, eq, pc = _run(AFT, 10.0, 40.0, hold_speed=True)
     growth, freq = uph.model.porpoising_margin(AFT, 10 * KNOT)
     assert growth > 0
@@ -340,11 +347,23 @@ def test_unstable_configuration_reaches_a_bounded_limit_cycle():
     assert 1.0 < min(windows) <= max(windows) < 8.0  # bounded, in a band [deg]
     assert max(windows) < 1.2 * min(windows)  # stays bounded: a limit cycle
     growing = (t > 1.0) & (t < 4.0)
-    assert _dominant_frequency(t[growing], trim[growing]) == pytest.approx(freq, rel=0.05)
-    # the saturated cycle is slower (the wetted length runs short, the chines dry): the
-    # limit cycle sits 20-30 % below the linear frequency (1.65 vs 2.30 Hz here)
+    assert _dominant_frequency(t[growing], trim[growing]) == pytest.approx(freq, rel=0.02)
+    # the saturated cycle is slower: over part of each cycle the chines run dry, where the
+    # heave stiffness is half the equilibrium's (below) - a softening nonlinearity, whose
+    # oscillation slows as its amplitude grows. Measured 0.796 of the linear frequency here
+    # (1.83 vs 2.30 Hz), 0.78-0.82 over LCG 0.40-0.43 m and speed holds: at the edge of the
+    # issue's +-20 % band, not inside it
     f = _dominant_frequency(t[t > 15], trim[t > 15])
-    assert 0.65 * freq < f < 1.05 * freq
+    assert 0.75 * freq < f < 0.85 * freq
+    h = hull_data_from(AFT)
+
+    def c33(z: float) -> float:
+        return -(heave_pitch_load(z + 1e-5, eq.trim, 10 * KNOT, eq.thrust, h)[1]
+                 - heave_pitch_load(z - 1e-5, eq.trim, 10 * KNOT, eq.thrust, h)[1]) / 2e-5
+
+    assert wetted_lengths(eq.cg_height + 0.015, eq.trim, h)[1] == 0.0  # chines dry
+    assert c33(eq.cg_height + 0.015) < 0.6 * c33(eq.cg_height)
+    assert np.hypot(X[t > 15, 6], X[t > 15, 8]).mean() == pytest.approx(10 * KNOT, rel=1e-3)
     assert planing_regime(pc, X)["planing_regime"] == "ok"
 
 

@@ -35,7 +35,8 @@ from uph.params.sets import Params
 @kernel(inline="always")
 def sway_yaw_force(U: float, v: float, r: float, delta: float, normal: float, tau: float,
                    x_p: float, x_f: float, beta: float, rho: float, A_f: float, C_La: float,
-                   steers: float, u_floor: float) -> tuple[float, float]:
+                   steers: float, u_floor: float, sin_beta: float | None = None
+                   ) -> tuple[float, float]:
     """Hull and fin side force Y [N] and yaw moment N [N m] about the CG (thrust excluded).
 
     Parameters
@@ -53,9 +54,14 @@ def sway_yaw_force(U: float, v: float, r: float, delta: float, normal: float, ta
     x_f, beta, rho, A_f, C_La, steers, u_floor : float
         Fin position [m], deadrise [rad], water density, fin area [m^2] and lift slope
         [1/rad], whether the fin steers, speed floor [m/s].
+    sin_beta : float, optional
+        sin(beta) precomputed (``HullData.sin_b``: the hot loop's; computed if omitted).
     """
     ue = U if U > u_floor else u_floor
-    sb = math.sin(beta)
+    if sin_beta is None:
+        sb = math.sin(beta)
+    else:
+        sb = sin_beta
     k_h = normal * sb * sb / (ue * tau) if tau > 0.0 else 0.0
     y_h = -k_h * (v + x_p * r)
     u_pos = U if U > 0.0 else 0.0

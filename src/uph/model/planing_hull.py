@@ -84,8 +84,10 @@ class HullData(NamedTuple):
     xs_tau: float = 0.0
     buoy: float = 0.0
     a33_wet: float = 0.0
+    sin_b: float = 0.0
     """Derived (filled by :func:`hull_data`): tan(beta), cos(beta), beta [deg],
-    x_s tau = b tan(beta) / (2 (1 + z_max)), 0.0055 rho g b^3 / 2 and rho K (b tan(beta)/2)^2."""
+    x_s tau = b tan(beta) / (2 (1 + z_max)), 0.0055 rho g b^3 / 2, rho K (b tan(beta)/2)^2
+    and sin(beta)."""
 
 
 def zmax_ratio(beta: float) -> float:
@@ -161,7 +163,8 @@ def hull_data(weight: float, b: float, beta: float, lcg: float, vcg: float, *, m
                     epsilon=epsilon, l_T=l_T, v_T=vcg if v_T is None else v_T, L=L, rho=rho,
                     nu=nu, g=g, z_max=z_max, K=K, tan_b=tan_b, cos_b=math.cos(beta),
                     beta_deg=beta / DEG, xs_tau=0.5 * b * tan_b / (1.0 + z_max),
-                    buoy=0.0055 * 0.5 * rho * g * b**3, a33_wet=rho * K * (0.5 * b * tan_b) ** 2)
+                    buoy=0.0055 * 0.5 * rho * g * b**3, a33_wet=rho * K * (0.5 * b * tan_b) ** 2,
+                    sin_b=math.sin(beta))
 
 
 def hull_data_from(p: Params) -> HullData:

@@ -414,7 +414,7 @@ def _planing_force_waves(x: np.ndarray, t: float, thrust: float, disturbance: fl
     x_f, A_f, C_La, steers = pc.fin
     tau_s = tau if tau > TAU_MIN else TAU_MIN
     y_s, n_s = sway_yaw_force(U, v - v_o, r - v_ox, delta, normal, tau_s, l_p - hd.lcg, x_f,
-                              hd.beta, hd.rho, A_f, C_La, steers, pc.u_floor)
+                              hd.beta, hd.rho, A_f, C_La, steers, pc.u_floor, hd.sin_b)
     d_q = 0.0
     if disturbance != 0.0 and (pc.pitch_coupling != 0.0 or pc.heading_coupling != 0.0):
         d_q = disturbance * pitching_moment_signal(u, pc)
@@ -513,7 +513,7 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
     # side forces of hull and fin (the fin at the thrust point)
     x_f, A_f, C_La, steers = pc.fin
     y_s, n_s = sway_yaw_force(U, v, r, delta, normal, tau, l_p - hd.lcg, x_f, hd.beta,
-                              hd.rho, A_f, C_La, steers, pc.u_floor)
+                              hd.rho, A_f, C_La, steers, pc.u_floor, hd.sin_b)
     d_q = 0.0
     if disturbance != 0.0 and (pc.pitch_coupling != 0.0 or pc.heading_coupling != 0.0):
         d_q = disturbance * pitching_moment_signal(u, pc)
