@@ -13,6 +13,7 @@ import math
 
 import pytest
 
+import uph.control
 from uph import bench
 
 CLOSED_LOOP_KEYS = {"steps", "loop_s", "steps_per_s", "simulate_s", "simulate_steps_per_s"}
@@ -27,6 +28,8 @@ SECTION_KEYS = {
                  "steps_per_s_all_workers", "scaling"},
     "environment": {"scenario", "model", "controller", "steps", "wave_components",
                     "calm_steps_per_s", "sea_steps_per_s", "cost_ratio"},
+    "physical": {"scenario", "model", "steps_per_s", "slowest", "slowest_steps_per_s",
+                 "equilibrium_ms", "equilibrium_ms_max"},
 }
 HORIZON_KEYS = {"duration_s", "steps", "loop_s", "steps_per_s", "ns_per_step"}
 BATCH_KEYS = {"runs", "workers", "wall_s", "s_per_run", "steps_per_s"}
@@ -65,6 +68,17 @@ def test_top_level_keys(results):
     assert set(results) == TOP_KEYS
     assert results["schema_version"] == bench.SCHEMA_VERSION
     assert results["quick"] is True
+
+
+def test_physical_hull_section(results):
+    """Every paper law timed on the planing hull, and the equilibrium at every speed."""
+    ph = results["physical"]
+    assert ph["model"] == "physical"
+    assert set(ph["steps_per_s"]) == set(uph.control.PAPER_CONTROLLERS)
+    assert ph["slowest_steps_per_s"] == min(ph["steps_per_s"].values())
+    assert all(_positive(v) for v in ph["steps_per_s"].values())
+    assert list(ph["equilibrium_ms"]) == [f"{kn:g}" for kn in bench.EQUILIBRIUM_SPEEDS_KN]
+    assert ph["equilibrium_ms_max"] == max(ph["equilibrium_ms"].values())
 
 
 def test_reproduce_timing_is_skipped_when_quick(results):

@@ -31,6 +31,7 @@ never fails on a target. The JSON keys are documented in the README ("Benchmarks
 from __future__ import annotations
 
 import json
+import math
 import os
 import platform
 import statistics
@@ -99,6 +100,10 @@ TARGETS = (
            "steps/s", ">=", 20_000.0),
     Target("environment_steps_per_s", "closed-loop RK4 steps/s with waves (32 components), "
            "current, gusty wind and sensor noise (issue 12)", "steps/s", ">=", 500_000.0),
+    Target("physical_loop_steps_per_s", "closed-loop RK4 steps/s on the planing hull "
+           "(physical), the slowest paper law (issue 10)", "steps/s", ">=", 1_000_000.0),
+    Target("equilibrium_linearisation_ms", "planing equilibrium + heave-pitch linearisation "
+           "of one speed, slowest of 5-25 kn (issue 10)", "ms", "<=", 50.0),
 )
 
 
@@ -159,8 +164,8 @@ def environment(plan: Plan) -> dict[str, Any]:
             "sea_steps_per_s": best["sea"], "cost_ratio": best["calm"] / best["sea"]}
 
 
-def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ
-              ) -> tuple[int, float]:
+def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ,
+              model: str = MODEL) -> tuple[int, float]:
     """(steps, seconds) of one :func:`uph.sim.loop.run_loop` call; the setup is not timed.
 
     Parameters
@@ -171,11 +176,13 @@ def time_loop(controller: str, duration: float, log_rate_hz: float = LOG_RATE_HZ
         Simulated time [s].
     log_rate_hz : float
         Logging rate [Hz].
+    model : str
+        Parameter set (:data:`MODEL` unless given).
     """
     from uph.sim.loop import STATUS_OK, run_loop
     from uph.sim.simulate import _setup
 
-    s = _setup(SCENARIO, controller, MODEL, DT_S, None, duration, log_rate_hz)
+    s = _setup(SCENARIO, controller, model, DT_S, None, duration, log_rate_hz)
     t0 = time.perf_counter()
     status, _, _ = run_loop(*s.loop_args)
     seconds = time.perf_counter() - t0
@@ -641,6 +648,50 @@ def gym_env(plan: Plan) -> dict[str, Any] | None:
             "env_steps_per_s": steps / seconds}
 
 
+PHYSICAL_MODEL = "physical"
+EQUILIBRIUM_SPEEDS_KN = (5.0, 10.0, 15.0, 20.0, 25.0)
+
+
+def physical_hull(plan: Plan) -> dict[str, Any]:
+    """Issue 10's two targets: the built-in paper laws on :data:`SCENARIO` with the planing
+    hull (:data:`PHYSICAL_MODEL`; loop steps/s, medians after a warm-up, as
+    :func:`closed_loop`), and the wall time of ``equilibrium`` plus
+    ``heave_pitch_matrices`` at each of :data:`EQUILIBRIUM_SPEEDS_KN` (best of the plan's
+    repetitions, after compilation).
+
+    Parameters
+    ----------
+    plan : Plan
+        Durations and repetitions.
+    """
+    from uph.control import PAPER_CONTROLLERS
+    from uph.model import equilibrium, heave_pitch_matrices
+    from uph.params import load
+    from uph.units import KNOT
+
+    loop = {}
+    for c in PAPER_CONTROLLERS:
+        steps, seconds = _median_after_warmup(
+            partial(time_loop, c, plan.duration_s, LOG_RATE_HZ, PHYSICAL_MODEL),
+            plan.repetitions)
+        loop[c] = steps / seconds
+    p = load(PHYSICAL_MODEL)
+    heave_pitch_matrices(p, 10.0 * KNOT)  # compile
+    eq_ms = {}
+    for kn in EQUILIBRIUM_SPEEDS_KN:
+        best = math.inf
+        for _ in range(plan.repetitions):
+            t0 = time.perf_counter()
+            equilibrium(p, kn * KNOT)
+            heave_pitch_matrices(p, kn * KNOT)
+            best = min(best, time.perf_counter() - t0)
+        eq_ms[f"{kn:g}"] = best * 1e3
+    slowest = min(loop, key=lambda c: loop[c])
+    return {"scenario": SCENARIO, "model": PHYSICAL_MODEL, "steps_per_s": loop,
+            "slowest": slowest, "slowest_steps_per_s": loop[slowest],
+            "equilibrium_ms": eq_ms, "equilibrium_ms_max": max(eq_ms.values())}
+
+
 def _spread(values: list[float]) -> float:
     return max(values) / min(values)
 
@@ -668,6 +719,8 @@ def check_targets(r: dict[str, Any]) -> list[dict[str, Any]]:
         "reproduce_warm_s": r["reproduce"]["warm_s"],
         "gym_env_steps_per_s": r["gym"]["env_steps_per_s"] if r.get("gym") else None,
         "environment_steps_per_s": r["environment"]["sea_steps_per_s"],
+        "physical_loop_steps_per_s": r["physical"]["slowest_steps_per_s"],
+        "equilibrium_linearisation_ms": r["physical"]["equilibrium_ms_max"],
     }
     out = []
     for t in TARGETS:
@@ -729,6 +782,8 @@ def run(quick: bool = False) -> dict[str, Any]:
     r["gym"] = gym_env(plan)
     _progress("environment (issue 12)")
     r["environment"] = environment(plan)
+    _progress("physical planing hull (issue 10)")
+    r["physical"] = physical_hull(plan)
     r["targets"] = check_targets(r)
     r["all_targets_met"] = all(t["met"] is not False for t in r["targets"])
     return r
@@ -809,6 +864,10 @@ def format_table(r: dict[str, Any]) -> str:
                              f"{_n(r['environment']['sea_steps_per_s'])} steps/s, calm "
                              f"{_n(r['environment']['calm_steps_per_s'])} steps/s, cost "
                              f"{r['environment']['cost_ratio']:.2f}x"),
+        "physical hull  " + ", ".join(f"{c} {_n(v)}" for c, v in
+                                      r["physical"]["steps_per_s"].items())
+        + f" steps/s; equilibrium + linearisation {r['physical']['equilibrium_ms_max']:.1f}"
+        " ms per speed (slowest of " + "/".join(r["physical"]["equilibrium_ms"]) + " kn)",
         "",
         "targets" + (" (informative only with --quick)" if r["quick"] else ""),
     ]

@@ -590,9 +590,9 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
         waves = env_on and env[ENV_WAVES] != 0.0
     if hull is not None:  # MODEL_SAVITSKY
         if waves:  # out of line: the calm path stays compact
-            _planing_force_waves(x, t, thrust, disturbance, env, pc, hull, work[0:13])
+            _planing_force_waves(x, t, thrust, disturbance, env, pc, hull, work)
         else:  # tau, added mass, trig
-            planing_force(x, t, thrust, disturbance, env, pc, hull, work[0:13])
+            planing_force(x, t, thrust, disturbance, env, pc, hull, work)
         m33 = pc.m + work[6]
         m35 = work[7]
         m55 = pc.I_O[1][1] + work[8]
