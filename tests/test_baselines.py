@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 
+import control
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -120,13 +121,15 @@ def test_baselines_are_registered_ids_built_from_the_nominal_parameters() -> Non
     light = P.replace({"damping.D_66": 0.358})
     assert make_pid(light.replace({"rudder.t_d": 0.8})).constants[pid.K_KP] == pytest.approx(
         make_pid(light).constants[pid.K_KP] * (0.9 / 0.8) ** 2)
-    # damped more than the target (a much slower rudder, or the shipped D_66 = 11.93): the
-    # rule raises w_n to N_r/(2 zeta I_z), whatever t_d is
+    # damped more than the target (a much slower rudder, or the shipped D_66 = 11.93): K_d = 0
+    # and K_p = I_z w_n (a - w_n) keeps the dominant pole at the budget -w_n = -kappa/t_d
     for q in (light.replace({"rudder.t_d": 1.8}), P, P.replace({"rudder.t_d": 0.8})):
         yaw = yaw_design_model(q)
-        assert yaw.N > 2.0 * yaw.I_z * 0.5 / q.rudder.t_d  # this regime
-        assert make_pid(q).constants[pid.K_KP] == pytest.approx(
-            yaw.I_z * (yaw.N / (2.0 * yaw.I_z)) ** 2)
+        w_n, a = 0.5 / q.rudder.t_d, yaw.N / yaw.I_z
+        assert a > 2.0 * w_n  # this regime
+        c = make_pid(q).constants
+        assert c[pid.K_KD] == 0.0
+        assert c[pid.K_KP] == pytest.approx(yaw.I_z * w_n * (a - w_n))
 
 
 def test_bad_knobs_are_one_line_parameter_errors() -> None:
@@ -146,23 +149,71 @@ def test_bad_knobs_are_one_line_parameter_errors() -> None:
         make_sta(P, rate_hz=50.0)  # the paper boat's yaw pole, 33.4 rad/s, needs > 334 Hz
 
 
+def pid_closed_loop_poles(I_z: float, N_r: float, g: pid.PIDGains,
+                          integral: bool = True) -> np.ndarray:
+    """Poles of the design model I_z psi'' = -N_r psi' + tau under the PID (python-control),
+    slowest first."""
+    plant = control.tf([1.0], [I_z, N_r, 0.0])
+    law = (control.tf([g.K_d, g.K_p, g.K_i], [1.0, 0.0]) if integral
+           else control.tf([g.K_d, g.K_p], [1.0]))
+    poles = control.feedback(law * plant, 1).poles()
+    return poles[np.argsort(-poles.real)]
+
+
 @pytest.mark.parametrize("d66", [0.358, P.damping.D_66])  # damped less / more than the target
 def test_pid_gains_follow_the_rule(d66: float) -> None:
     q = P.replace({"damping.D_66": d66})
     c = make_pid(q).constants
-    # w_n = kappa/t_d unless the boat's own damping exceeds 2 zeta w_n I_z (then N_r/(2 I_z))
-    w_n = max(W_C, d66 / (2 * I_Z))
-    assert (w_n == W_C) == (d66 < 2 * W_C * I_Z)
-    # zeta = 1 with the boat's damping: I_z s^2 + (N_r + K_d) s + K_p = I_z (s + w_n)^2
-    assert c[pid.K_KD] >= 0.0
-    np.testing.assert_allclose(np.roots([I_Z, d66 + c[pid.K_KD], c[pid.K_KP]]), -w_n,
-                               rtol=1e-6)
-    assert c[pid.K_KI] == pytest.approx(c[pid.K_KP] * w_n / 10)
-    assert c[pid.K_ALPHA] == 0.2
-    g = pid.pid_gains(I_Z, d66, W_C, ki_rule="triple")
-    # triple rule: s^3 I_z + (N_r + K_d) s^2 + K_p s + K_i = I_z (s + w)^3, w >= N_r/(3 I_z)
-    np.testing.assert_allclose(np.roots([I_Z, d66 + g.K_d, g.K_p, g.K_i]),
-                               -max(W_C, d66 / (3 * I_Z)), rtol=1e-3)
+    g = pid.PIDGains(c[pid.K_KP], c[pid.K_KD], c[pid.K_KI], W_C)
+    assert pid.pid_gains(I_Z, d66, W_C) == g  # w_n is the budget kappa/t_d in both regimes
+    assert c[pid.K_KD] >= 0.0 and c[pid.K_ALPHA] == 0.2
+    assert c[pid.K_KI] == pytest.approx(c[pid.K_KP] * W_C / 10)
+    pd = pid_closed_loop_poles(I_Z, d66, g, integral=False)
+    assert np.all(pd.real < 0.0)
+    if d66 < 2 * W_C * I_Z:  # zeta = 1 with the boat's damping: I_z (s + w_n)^2
+        np.testing.assert_allclose(pd, -W_C, rtol=1e-6)
+    else:  # K_d = 0: I_z (s + w_n)(s + a - w_n), the dominant pole at the budget
+        assert c[pid.K_KD] == 0.0
+        np.testing.assert_allclose(pd, [-W_C, W_C - d66 / I_Z], rtol=1e-9)
+    # the integral adds a pole no slower than ~w_n/10, as in Fossen's rule
+    full = pid_closed_loop_poles(I_Z, d66, g)
+    assert np.all(full.real < 0.0) and -full[0].real > 0.1 * W_C
+
+    t = pid.pid_gains(I_Z, d66, W_C, ki_rule="triple")
+    cubic = np.array([I_Z, d66 + t.K_d, t.K_p, t.K_i])
+    w3 = np.poly1d([1.0, W_C])
+    if d66 < 3 * W_C * I_Z:  # I_z (s + w_n)^3
+        np.testing.assert_allclose(cubic, I_Z * (w3**3).coeffs, rtol=1e-12)
+    else:  # K_d = 0: a double root at -w_n, the third at -(a - 2 w_n)
+        assert t.K_d == 0.0
+        np.testing.assert_allclose(cubic, I_Z * (w3**2 * np.poly1d([1.0, d66 / I_Z - 2 * W_C])
+                                                 ).coeffs, rtol=1e-12)
+    poles = pid_closed_loop_poles(I_Z, d66, t)
+    assert np.all(poles.real < 0.0)
+    # a multiple root: np.roots gives it to ~eps^(1/m); the coefficients above are exact
+    np.testing.assert_allclose(poles[0], -W_C, rtol=1e-4)
+
+
+@PROPS
+@given(ratio=st.floats(0.05, 200.0), zeta=st.sampled_from([0.6, 1.0, 1.5]),
+       rule=st.sampled_from(["fossen", "triple"]))
+def test_pid_never_slower_than_the_budget(ratio: float, zeta: float, rule: str) -> None:
+    """On any boat a = ratio w_n the loop's dominant pole is no slower than the target's
+    (-w_n at zeta = 1; PD loop for ``fossen``, PID for ``triple``), the gains are continuous
+    in the damping and K_d, K_p, K_i >= 0."""
+    w, I_z = 0.7, 3.0
+    g = pid.pid_gains(I_z, ratio * w * I_z, w, zeta, rule)
+    assert min(g.K_p, g.K_d, g.K_i) >= 0.0 and g.omega_n == w
+    poles = pid_closed_loop_poles(I_z, ratio * w * I_z, g, integral=rule == "triple")
+    assert np.all(poles.real < 0.0)
+    slowest = (w if rule == "triple" or zeta == 1.0 else zeta * w if zeta < 1.0
+               else w * (zeta - math.sqrt(zeta**2 - 1.0)))  # the target's slowest pole
+    assert -poles[0].real >= slowest * (1 - (1e-4 if rule == "triple" else 1e-9))  # roots
+    if rule == "fossen":
+        assert -pid_closed_loop_poles(I_z, ratio * w * I_z, g)[0].real > 0.1 * w
+    nearby = pid.pid_gains(I_z, ratio * w * I_z * (1 + 1e-9), w, zeta, rule)
+    assert nearby.K_p == pytest.approx(g.K_p, rel=1e-6, abs=1e-12)
+    assert nearby.K_i == pytest.approx(g.K_i, rel=1e-6, abs=1e-12)
 
 
 def test_sta_gains_meet_the_moreno_osorio_condition() -> None:

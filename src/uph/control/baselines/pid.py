@@ -7,10 +7,14 @@ Moment demand (Fossen's PID with reference feed-forward, e = psi_d - psi, e' = p
     delta_c = arcsin(sat(tau / (x_delta P_u), sin(delta_max)))        thrust-scheduled gain
     u_r = (t_d s + 1) / (alpha t_d s + 1) delta_c                     lead filter on the lag
 
-Tuning rule (Nomoto T = I_z/N_r, K = x_delta P_u/N_r): K_p = I_z w_n^2,
+Tuning rule (Nomoto T = I_z/N_r, K = x_delta P_u/N_r, a = N_r/I_z): K_p = I_z w_n^2,
 K_d = max(2 zeta w_n I_z - N_r, 0), K_i = K_p w_n / 10 (T_i = 10/w_n, MSS ``SIMmariner.m``),
 w_n = kappa / t_d, zeta = 1, alpha = 0.2; option ``ki_rule="triple"``: poles (s + w_n)^3
-(K_p = 3 I_z w_n^2, K_d = 3 I_z w_n - N_r, K_i = I_z w_n^3).
+(K_p = 3 I_z w_n^2, K_d = 3 I_z w_n - N_r, K_i = I_z w_n^3). Where the boat is damped more
+than the target (K_d would be < 0) K_d = 0 and K_p (and K_i) place the closed loop's dominant
+pole(s) at -w_n, the one bandwidth budget (docs/model.md sec. 5, "Heavily damped boats"):
+I_z s^2 + N_r s + K_p = I_z (s + w_n)(s + a - w_n), K_p = I_z w_n (a - w_n) (``triple``:
+I_z (s + w_n)^2 (s + a - 2 w_n)).
 
 Anti-windup: int(e) is frozen while the command pushes against the angle, slew or authority
 limit in the direction e asks for, and while the thrust is at its floor P_min.
@@ -75,7 +79,8 @@ class PIDGains:
 
 def pid_gains(I_z: float, N_r: float, omega_n: float, zeta: float = 1.0,
               ki_rule: str = "fossen") -> PIDGains:
-    """Gains of the brief's Sec. 1 rule.
+    """Gains of the brief's Sec. 1 rule (Fossen 2021, Sec. 15.3), with the pole placement
+    that keeps the bandwidth budget on a boat damped more than the target.
 
     Parameters
     ----------
@@ -84,33 +89,53 @@ def pid_gains(I_z: float, N_r: float, omega_n: float, zeta: float = 1.0,
     N_r : float
         Linear yaw damping [N m s/rad].
     omega_n : float
-        Natural frequency [rad/s]; raised to N_r/(2 zeta I_z) (``triple``: N_r/(3 I_z)) where
-        the boat's own damping exceeds the target's, so that K_d stays >= 0.
+        Closed-loop bandwidth [rad/s]: the target's natural frequency, and the dominant pole
+        -w_n of the loop where the boat's own damping a = N_r/I_z exceeds the target's.
     zeta : float
         Damping ratio.
     ki_rule : {"fossen", "triple"}
         K_i = K_p w_n/10 (Fossen, T_i = 10/w_n), or all three poles at -w_n.
+
+    Notes
+    -----
+    ``fossen``: with K_d = 0 (a > 2 zeta w_n) the loop I_z s^2 + N_r s + K_p has the poles
+    -w_n and -(a - w_n) for K_p = I_z w_n (a - w_n); this is Fossen's I_z w_n^2 at
+    a = 2 w_n (zeta = 1). Where a < 2 w_n (only for zeta < 1) K_p = I_z w_n^2 gives a pair of
+    natural frequency w_n and a damping ratio a/(2 w_n) > zeta. For zeta > 1 the target's
+    slower pole p = w_n (zeta - sqrt(zeta^2 - 1)) stays dominant: K_p = I_z p (a - p)
+    (continuous at the clamp). K_i = K_p w_n/10 then adds a slow pole in
+    [0.113, 0.133] w_n, as Fossen's rule does (0.133 w_n at a <= 2 w_n).
+    ``triple``: with K_d = 0 (a > 3 w_n) the cubic I_z s^3 + N_r s^2 + K_p s + K_i can hold
+    at most a double root at -w_n (its s^2 coefficient is fixed): I_z (s + w_n)^2
+    (s + a - 2 w_n), K_p = I_z w_n (2 a - 3 w_n), K_i = I_z w_n^2 (a - 2 w_n), continuous
+    with (s + w_n)^3 at a = 3 w_n.
 
     Examples
     --------
     >>> g = pid_gains(1.0, 0.5, 2.0)
     >>> (g.K_p, g.K_d, g.K_i)
     (4.0, 3.5, 0.8)
-    >>> pid_gains(1.0, 8.0, 2.0).omega_n  # damped more than the target: w_n = N_r/(2 zeta I_z)
-    4.0
+    >>> g = pid_gains(1.0, 8.0, 2.0)  # damped more than the target: poles -2 and -6
+    >>> (g.K_p, g.K_d, g.omega_n)
+    (12.0, 0.0, 2.0)
     """
+    a = N_r / I_z
     if ki_rule == "fossen":
-        # A boat damped more than the target (N_r > 2 zeta w_n I_z) would need K_d < 0 to keep
-        # zeta; clamping K_d at 0 instead leaves a slow real pole near K_p/N_r. Raise w_n to
-        # the lowest value at which K_d >= 0 keeps the damping ratio (docs/model.md, pid).
-        omega_n = max(omega_n, N_r / (2.0 * zeta * I_z))
-        K_p = I_z * omega_n**2
-        return PIDGains(K_p, max(2.0 * zeta * omega_n * I_z - N_r, 0.0), K_p * omega_n / 10.0,
-                        omega_n)
+        K_d = 2.0 * zeta * omega_n * I_z - N_r
+        if K_d >= 0.0:
+            K_p = I_z * omega_n**2
+        else:
+            # K_d < 0 would be needed to keep zeta; Fossen's clamp K_d = 0 with I_z w_n^2
+            # leaves a slow pole near K_p/N_r. Keep the target's slowest pole instead.
+            p = omega_n * (zeta - math.sqrt(zeta**2 - 1.0)) if zeta > 1.0 else omega_n
+            K_p, K_d = I_z * max(omega_n**2, p * (a - p)), 0.0
+        return PIDGains(K_p, K_d, K_p * omega_n / 10.0, omega_n)
     if ki_rule == "triple":
-        omega_n = max(omega_n, N_r / (3.0 * I_z))
-        return PIDGains(3.0 * I_z * omega_n**2, max(3.0 * I_z * omega_n - N_r, 0.0),
-                        I_z * omega_n**3, omega_n)
+        if a <= 3.0 * omega_n:
+            return PIDGains(3.0 * I_z * omega_n**2, 3.0 * I_z * omega_n - N_r,
+                            I_z * omega_n**3, omega_n)
+        return PIDGains(I_z * omega_n * (2.0 * a - 3.0 * omega_n), 0.0,
+                        I_z * omega_n**2 * (a - 2.0 * omega_n), omega_n)
     raise ParameterError(f"ki_rule = {ki_rule!r}: allowed 'fossen', 'triple'")
 
 
