@@ -56,22 +56,24 @@ def _rk4(x: np.ndarray, t: float, dt: float, thrust: float, rudder_cmd: float,
          scratch: np.ndarray) -> None:
     """:func:`rk4_step` of one model (``hull``: :func:`uph.model.plant.derivative_into`)."""
     n = x.shape[0]
-    k1, k2, k3, k4 = scratch[0], scratch[1], scratch[2], scratch[3]
     xs, work = scratch[4], scratch[5]
-    derivative_into(x, t, thrust, rudder_cmd, disturbance, env, pc, hull, work, k1)
+    # The four stages through one call site: derivative_into is inlined once, not four
+    # times (a quarter of the code: the planing hull's _rk4 compiled in 25 s that way), at
+    # the same speed; the stage states and k's are the same numbers as written out.
     for i in range(n):
-        xs[i] = x[i] + 0.5 * dt * k1[i]
+        xs[i] = x[i]
     th = t + 0.5 * dt
-    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, hull, work, k2)
-    for i in range(n):
-        xs[i] = x[i] + 0.5 * dt * k2[i]
-    derivative_into(xs[:n], th, thrust, rudder_cmd, disturbance, env, pc, hull, work, k3)
-    for i in range(n):
-        xs[i] = x[i] + dt * k3[i]
-    derivative_into(xs[:n], t + dt, thrust, rudder_cmd, disturbance, env, pc, hull, work, k4)
+    for s in range(4):
+        ts = t if s == 0 else (th if s < 3 else t + dt)
+        k = scratch[s]
+        derivative_into(xs[:n], ts, thrust, rudder_cmd, disturbance, env, pc, hull, work, k)
+        if s < 3:
+            c = dt if s == 2 else 0.5 * dt
+            for i in range(n):
+                xs[i] = x[i] + c * k[i]
+    k1, k2, k3, k4 = scratch[0], scratch[1], scratch[2], scratch[3]
     for i in range(n):
         x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-
 
 @kernel
 def _integrate(x: np.ndarray, dt: float, n_steps: int, thrust: float, rudder_cmd: float,
