@@ -320,10 +320,11 @@ def _claims_for(model: str, metrics: Mapping[RunKey, dict | None],
             tr = reach_time(runs[k], var)
             tb = reach_time(runs[base], var) if base in runs else None
             ok = tr is not None and tr <= 3.0
+            tb_s = "never" if tb is None else f"{tb:.3g} s"
             c.append(_claim(cid, 3.0, tr, model, REPRODUCED if ok else NOT_REPRODUCED,
                             f"time after which |{var}| stays <= 1 % of its initial value, "
                             f"PTSMC_2nd, paper-step; must be <= T_c = 3 s (None: never). "
-                            f"TSMC_2nd, without the predefined-time term: {tb} s"))
+                            f"TSMC_2nd, without the predefined-time term: {tb_s}"))
 
     # Fig. 10: surge tracking almost unchanged by the disturbance
     a, b = _get(metrics, "paper-sine", "ptsmc-2nd", model), pt
