@@ -30,6 +30,8 @@ each controller module appends its own entries after ``N_COMMON`` / ``N_STATE_CO
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -41,6 +43,8 @@ from uph.model.nomoto import yaw_design_model
 from uph.model.plant import total_mass_matrix
 from uph.model.rudder import rudder_rate
 from uph.params.sets import Params
+
+F = TypeVar("F", bound=Callable[..., Any])
 
 # ---------------------------------------------------------------- constants prefix
 (C_MASS, C_IZ, C_NR, C_XD, C_TD, C_DMAX, C_RATE, C_TMIN, C_TMAX, C_PMIN, C_XG, C_YG, C_ZG,
@@ -174,6 +178,72 @@ def common_constants(p: Params, surge_pt: bool = False) -> list[float]:
             p.rudder.t_d, p.rudder.delta_max, p.rudder.rate_max, p.thrust.min, p.thrust.max,
             g.P_min, p.hull.x_g, p.hull.y_g, p.hull.z_g, g.c_u1, g.c_u2, g.c_u3, g.k_u1, g.k_u2,
             g.eps_u, float(surge_pt), g.p_u, g.T_cu, g.gamma_u_eff]
+
+
+TICK_PARAMETERS = """Parameters
+----------
+c : ndarray
+    The controller's constants (layout of its module).
+state : ndarray
+    Controller state of the previous tick (read only).
+meas : ndarray (N_MEAS,)
+    t, eta[6], nu[6], delta.
+ref : ndarray (N_REF,)
+    u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''.
+cmd : ndarray (N_CMD,)
+    Output: thrust [N], rudder command [rad].
+new_state : ndarray
+    Output: the controller state for the next tick.
+diag : ndarray
+    Output: one slot per diagnostic name.
+"""
+"""The Parameters section every baseline's tick kernel shares (the signature of
+:data:`uph.control.KERNEL_SIGNATURE`)."""
+
+
+def tick_kernel(controller_id: str) -> Callable[[F], F]:
+    """Give a baseline's tick kernel its docstring: one tick of ``controller_id`` and the
+    shared :data:`TICK_PARAMETERS` (apply below ``@kernel``).
+
+    Parameters
+    ----------
+    controller_id : str
+        The registered id the kernel runs.
+    """
+    def document(f: F) -> F:
+        f.__doc__ = (f"One tick of ``{controller_id}`` (kernel signature of "
+                     f":class:`uph.control.CompiledController`).\n\n{TICK_PARAMETERS}")
+        return f
+    return document
+
+
+@kernel
+def tick_start(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray
+               ) -> tuple[float, float, float, float, float, float, float]:
+    """What every baseline tick begins with: the time, the interval since the last tick
+    and the built-in surge law (:func:`surge_command`).
+
+    Parameters
+    ----------
+    c : ndarray
+        The controller's constants (the shared ``C_*`` prefix).
+    state : ndarray
+        Controller state of the previous tick.
+    meas : ndarray (N_MEAS,)
+        t, eta[6], nu[6], delta.
+    ref : ndarray (N_REF,)
+        u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''.
+
+    Returns
+    -------
+    (t, h, thrust, P_u, e_u, sigma_u, integrand)
+        Time [s], the interval [s], and the five values of :func:`surge_command`.
+    """
+    t = meas[0]
+    h = tick_interval(c, state, t)
+    thrust, P_u, e_u, sigma_u, integrand = surge_command(c, state[S_INTEGRAL], meas, ref[0],
+                                                         ref[1])
+    return t, h, thrust, P_u, e_u, sigma_u, integrand
 
 
 @kernel

@@ -46,8 +46,8 @@ from uph.control.baselines.common import (
     measured_heading_rate,
     positive,
     store_common,
-    surge_command,
-    tick_interval,
+    tick_kernel,
+    tick_start,
 )
 from uph.control.protocol import CompiledController
 from uph.control.terms import wrap_angle
@@ -140,31 +140,10 @@ def pid_gains(I_z: float, N_r: float, omega_n: float, zeta: float = 1.0,
 
 
 @kernel
+@tick_kernel("pid")
 def pid_kernel(c: np.ndarray, state: np.ndarray, meas: np.ndarray, ref: np.ndarray,
                cmd: np.ndarray, new_state: np.ndarray, diag: np.ndarray) -> None:
-    """One tick of ``pid`` (kernel signature of :class:`uph.control.CompiledController`).
-
-    Parameters
-    ----------
-    c : ndarray
-        The controller's constants (layout of its module).
-    state : ndarray
-        Controller state of the previous tick (read only).
-    meas : ndarray (N_MEAS,)
-        t, eta[6], nu[6], delta.
-    ref : ndarray (N_REF,)
-        u_d, u_d', psi_d, psi_d', psi_d'', psi_d'''.
-    cmd : ndarray (N_CMD,)
-        Output: thrust [N], rudder command [rad].
-    new_state : ndarray
-        Output: the controller state for the next tick.
-    diag : ndarray
-        Output: one slot per diagnostic name.
-    """
-    t = meas[0]
-    h = tick_interval(c, state, t)
-    thrust, P_u, e_u, sigma_u, integrand = surge_command(c, state[S_INTEGRAL], meas, ref[0],
-                                                         ref[1])
+    t, h, thrust, P_u, e_u, sigma_u, integrand = tick_start(c, state, meas, ref)
     rate = measured_heading_rate(meas)
     delta = meas[13]
     e = wrap_angle(ref[2] - meas[6])
