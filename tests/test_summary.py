@@ -45,3 +45,30 @@ def test_summary_keeps_no_trajectory():
     s = simulate_summary("paper-porpoising", controller="pptsmc-2nd")
     assert set(s) == {"attrs", "acc", "surge_steps"}
     assert len(s["surge_steps"]) == 4
+
+
+def test_rudder_effort_is_taken_at_every_integration_step():
+    """The rudder's metrics come from the loop (every step), not from the logged samples:
+    P&PTSMC_2nd's rudder chatters at the 1 kHz tick on `physical`, which 100 Hz samples
+    alias (docs/model.md Sec. 8, "Rudder effort")."""
+    from uph.analysis import total_variation
+    from uph.units import DEG
+
+    full = uph.simulate("paper-step", "pptsmc-2nd", model="physical", duration=20.0,
+                        log_rate_hz=1000.0)
+    logged = uph.simulate("paper-step", "pptsmc-2nd", model="physical", duration=20.0)
+    tv_steps = total_variation(full["delta"].values.astype(float)) / DEG
+    tv_samples = total_variation(logged["delta"].values.astype(float)) / DEG
+    assert tv_samples < 0.5 * tv_steps  # what the 100 Hz samples miss
+    for ds in (full, logged):
+        r = metrics(ds)["rudder"]
+        assert r["total_variation_deg"] == pytest.approx(tv_steps, rel=1e-5)
+        assert r["max_abs_deg"] == pytest.approx(
+            float(abs(full["delta"].values.astype(float)).max()) / DEG, rel=1e-5)
+    s = metrics_from_summary(simulate_summary("paper-step", "pptsmc-2nd", model="physical",
+                                              duration=20.0))["rudder"]
+    assert s == metrics(logged)["rudder"]
+    # a time slice no longer spans the loop's interval: its own samples are used
+    part = logged.sel(time=slice(0.0, 10.0))
+    assert metrics(part)["rudder"]["total_variation_deg"] == pytest.approx(
+        total_variation(part["delta"].values.astype(float)) / DEG, rel=1e-5)

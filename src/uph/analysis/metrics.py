@@ -28,7 +28,10 @@ import numpy as np
 import numpy.typing as npt
 
 from uph.analysis.runmetrics import RunMetrics
-from uph.sim.simulate import SETTLING_FRACTION  # one definition: the in-loop one
+from uph.sim.simulate import (  # one definition: the in-loop one
+    RUDDER_EFFORT_ATTRS,
+    SETTLING_FRACTION,
+)
 from uph.units import DEG, KNOT
 
 __all__ = ["iae", "itae", "max_abs", "metrics", "metrics_from_summary", "overshoot", "rms",
@@ -291,6 +294,20 @@ def _rudder_rate(ds: Any, t: FloatArray, delta: FloatArray) -> FloatArray:
     return np.concatenate(([0.0], np.diff(delta) / np.diff(t)))
 
 
+def _rudder_from_loop(attrs: dict, t: FloatArray) -> dict[str, float] | None:
+    """The rudder metrics [deg, deg/s] from the loop's attributes, if the Dataset has them
+    and still spans the interval they cover (a time slice of a run falls back to its
+    samples)."""
+    if not all(k in attrs for k in RUDDER_EFFORT_ATTRS) or "rudder_effort_interval_s" not in attrs:
+        return None
+    span = json.loads(str(attrs["rudder_effort_interval_s"]))
+    if t.size == 0 or abs(float(t[0]) - span[0]) > 1e-9 or abs(float(t[-1]) - span[1]) > 1e-9:
+        return None
+    a, r, tv, q = (float(attrs[k]) for k in RUDDER_EFFORT_ATTRS)
+    return {"rudder_max_abs_deg": a / DEG, "rudder_max_rate_deg_s": r / DEG,
+            "rudder_total_variation_deg": tv / DEG, "rudder_rms_rate_deg_s": q / DEG}
+
+
 def total_variation(x: ArrayLike) -> float:
     """Total variation of a sampled signal, :math:`\\sum_k |x_{k+1} - x_k|`.
 
@@ -393,8 +410,13 @@ def metrics(ds: Any) -> dict[str, Any]:
     - Surge ITAE and max error in kn; settling of step i within ``[t_i, t_{i+1})`` into 2 % of
       ``|size_i|``; ``settling_time_s`` is the largest, None if any step is unsettled or
       there is no step.
-    - Rudder effort: total variation of ``delta`` over the logged samples [deg] and the RMS
-      of the rudder rate over the run [deg/s].
+    - Rudder: max |delta|, max rate, total variation and RMS rate. A Dataset of
+      :func:`uph.simulate` carries them, taken by the loop at every integration step, in
+      its attributes (:data:`uph.sim.simulate.RUDDER_EFFORT_ATTRS`), and they are read from there while the
+      Dataset spans the run: a sliding-mode law's rudder chatters at the tick rate, which
+      the logged samples alias (docs/model.md Sec. 8). Otherwise (any other Dataset, or a
+      time slice of a run) from the samples: the total variation of ``delta`` [deg] and the
+      RMS of the rate over the run [deg/s].
     - ``max_abs_error_over_rho`` = max |heading_error| / rho (eq 20).
     """
     return _metrics(ds).to_dict()
@@ -479,12 +501,16 @@ def _metrics(ds: Any) -> RunMetrics:
 
     rudder: dict[str, Any] = {}
     if "delta" in names:
-        delta = np.asarray(ds["delta"].values, dtype=np.float64)
-        rate = _rudder_rate(ds, t, delta)
-        rudder = {"rudder_max_abs_deg": max_abs(delta) / DEG,
-                  "rudder_max_rate_deg_s": max_abs(rate) / DEG,
-                  "rudder_total_variation_deg": total_variation(delta) / DEG,
-                  "rudder_rms_rate_deg_s": rms(t, rate) / DEG}
+        looped = _rudder_from_loop(attrs, t)
+        if looped is not None:
+            rudder = looped
+        else:
+            delta = np.asarray(ds["delta"].values, dtype=np.float64)
+            rate = _rudder_rate(ds, t, delta)
+            rudder = {"rudder_max_abs_deg": max_abs(delta) / DEG,
+                      "rudder_max_rate_deg_s": max_abs(rate) / DEG,
+                      "rudder_total_variation_deg": total_variation(delta) / DEG,
+                      "rudder_rms_rate_deg_s": rms(t, rate) / DEG}
     other: dict[str, Any] = {}
     if "thrust" in names:
         other["thrust_max_abs_n"] = max_abs(np.asarray(ds["thrust"].values, dtype=np.float64))
@@ -519,8 +545,8 @@ def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
     dict
         The same keys as :func:`metrics`. The integrals use the rectangle rule at the
         integration step instead of the trapezoid at the log rate, so values agree to
-        about 0.1 %; the heading overshoot and the rudder effort are not accumulated
-        (None).
+        about 0.1 %; the heading overshoot is not accumulated (None). The rudder's
+        metrics are the loop's, as :func:`metrics` reads them from a simulated Dataset.
     """
     attrs, acc = summary["attrs"], summary["acc"]
     heading_settling: float | None = None
@@ -544,5 +570,8 @@ def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
         surge_settling_time_s=surge_settling, surge_settling_times_s=tuple(per_step),
         rudder_max_abs_deg=acc["max_abs_delta"] / DEG,
         rudder_max_rate_deg_s=acc["max_abs_delta_rate"] / DEG,
+        rudder_total_variation_deg=acc["tv_delta"] / DEG,
+        rudder_rms_rate_deg_s=(math.sqrt(acc["sq_delta_rate"] / float(attrs["duration_s"]))
+                               if float(attrs["duration_s"]) > 0.0 else 0.0) / DEG,
         thrust_max_abs_n=acc["max_abs_thrust"], max_abs_error_over_rho=acc["max_abs_over_rho"],
     ).rounded(SIGNIFICANT_DIGITS).to_dict()

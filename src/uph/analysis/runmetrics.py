@@ -72,7 +72,8 @@ FIELDS: tuple[MetricField, ...] = (
     _f("rudder", "max_abs_deg", "deg", "max |delta|", "rudder_max_abs_deg"),
     _f("rudder", "max_rate_deg_s", "deg/s", "max |d delta / dt|", "rudder_max_rate_deg_s"),
     _f("rudder", "total_variation_deg", "deg",
-       "rudder effort: total variation, sum of |delta_k+1 - delta_k| over the samples"),
+       "rudder effort: total variation, sum of |delta_k+1 - delta_k| over the integration "
+       "steps"),
     _f("rudder", "rms_rate_deg_s", "deg/s",
        "rudder effort: RMS of d delta / dt over the run (trapezoid)"),
     _f("thrust", "max_abs_n", "N", "max |thrust|", "thrust_max_abs_n"),

@@ -226,6 +226,34 @@ class _Run:
     builtin: bool
 
 
+RUDDER_EFFORT_ATTRS = ("rudder_max_abs_rad", "rudder_max_rate_rad_s",
+                       "rudder_total_variation_rad", "rudder_rms_rate_rad_s")
+"""Run attributes of the rudder taken by the loop at every integration step (with
+``rudder_effort_interval_s``, the [start, end] time they cover, a JSON list)."""
+
+
+def rudder_effort_attrs(acc: np.ndarray, duration: float) -> dict[str, Any]:
+    """The rudder's max angle, max rate, total variation and RMS rate from the loop's
+    accumulators, as run attributes (SI).
+
+    They are taken at the integration step, not from the logged samples: a sliding-mode
+    law's rudder chatters at the tick rate, and samples at the log rate alias that chatter
+    (docs/model.md Sec. 8, "Rudder effort").
+
+    Parameters
+    ----------
+    acc : ndarray
+        The loop's accumulators (:data:`uph.sim.summary.ACC_NAMES`).
+    duration : float
+        Simulated time [s].
+    """
+    a = dict(zip(ACC_NAMES, map(float, acc), strict=True))
+    rms = math.sqrt(a["sq_delta_rate"] / duration) if duration > 0.0 else 0.0
+    return dict(zip(RUDDER_EFFORT_ATTRS, (a["max_abs_delta"], a["max_abs_delta_rate"],
+                                          a["tv_delta"], rms), strict=True),
+                rudder_effort_interval_s=json.dumps([0.0, float(duration)]))
+
+
 def environment_attrs(sea: Sea) -> dict[str, Any]:
     """Run attributes of the environment (empty in calm water).
 
@@ -438,6 +466,7 @@ def _run(scenario: str | Scenario, controller: Any, model: str | Params, dt: flo
     attrs.update({k if k == "planing_regime" else f"planing_fraction_{k}": v
                   for k, v in regime.items()})
     accs = s.accs._replace(steps=s.accs.steps[: s.n_surge_steps])
+    attrs.update(rudder_effort_attrs(accs.acc, n_steps * dt))
     return _Run(s.logs, n, attrs, accs, s.ctrl.diag_names, kind == KIND_BUILTIN)
 
 

@@ -16,12 +16,16 @@ from uph.model.rudder import rudder_rate
 ACC_NAMES = (
     "itae_heading", "iae_heading", "max_abs_heading", "heading_last_out", "heading_ended_out",
     "max_abs_over_rho", "itae_surge", "iae_surge", "max_abs_surge", "max_abs_delta",
-    "max_abs_delta_rate", "max_abs_thrust", "final_abs_heading",
+    "max_abs_delta_rate", "max_abs_thrust", "final_abs_heading", "tv_delta",
+    "sq_delta_rate", "last_delta",
 )
-"""Accumulator slots (SI: rad, m/s, s, N)."""
+"""Accumulator slots (SI: rad, m/s, s, N). ``tv_delta`` is the rudder's total variation
+sum |delta_k+1 - delta_k| over the integration steps [rad], ``sq_delta_rate`` the integral
+of its rate squared [rad^2/s], ``last_delta`` the last sample taken (NaN before the first)."""
 N_ACC = len(ACC_NAMES)
 (A_ITAE_H, A_IAE_H, A_MAX_H, A_LAST_OUT_H, A_ENDED_OUT_H, A_MAX_RHO, A_ITAE_U, A_IAE_U,
- A_MAX_U, A_MAX_DELTA, A_MAX_RATE, A_MAX_THRUST, A_FINAL_H) = range(N_ACC)
+ A_MAX_U, A_MAX_DELTA, A_MAX_RATE, A_MAX_THRUST, A_FINAL_H, A_TV_DELTA, A_SQ_RATE,
+ A_LAST_DELTA) = range(N_ACC)
 
 
 def new_accumulators(n_surge_steps: int) -> tuple[np.ndarray, np.ndarray]:
@@ -34,6 +38,7 @@ def new_accumulators(n_surge_steps: int) -> tuple[np.ndarray, np.ndarray]:
     """
     acc = np.zeros(N_ACC)
     acc[A_LAST_OUT_H] = -1.0
+    acc[A_LAST_DELTA] = np.nan
     steps = np.zeros((max(n_surge_steps, 1), 2))
     steps[:, 0] = -1.0
     return acc, steps
@@ -95,9 +100,17 @@ def accumulate(acc: np.ndarray, steps: np.ndarray, step_t: np.ndarray, step_band
     acc[A_ITAE_U] += t * e_u * dt
     acc[A_IAE_U] += e_u * dt
     acc[A_MAX_U] = max(acc[A_MAX_U], e_u)
-    acc[A_MAX_DELTA] = max(acc[A_MAX_DELTA], abs(x[DELTA]))
-    rate = rudder_rate(x[DELTA], rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)
+    delta = x[DELTA]
+    acc[A_MAX_DELTA] = max(acc[A_MAX_DELTA], abs(delta))
+    # the rudder effort at the integration step: a sliding-mode law's rudder chatters at
+    # the tick rate, which samples at the log rate alias (docs/model.md Sec. 8)
+    last = acc[A_LAST_DELTA]
+    if last == last:  # not NaN: a sample before this one
+        acc[A_TV_DELTA] += abs(delta - last)
+    acc[A_LAST_DELTA] = delta
+    rate = rudder_rate(delta, rudder_cmd, pc.t_d, pc.rate_max, pc.delta_max)
     acc[A_MAX_RATE] = max(acc[A_MAX_RATE], abs(rate))
+    acc[A_SQ_RATE] += rate * rate * dt
     acc[A_MAX_THRUST] = max(acc[A_MAX_THRUST], abs(thrust))
     acc[A_FINAL_H] = e
     # The surge step in force at t: the last one at or before it (j = -1 before the first).
