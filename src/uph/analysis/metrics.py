@@ -412,8 +412,8 @@ def metrics(ds: Any) -> dict[str, Any]:
       there is no step.
     - Rudder: max |delta|, max rate, total variation and RMS rate. A Dataset of
       :func:`uph.simulate` carries them, taken by the loop at every integration step, in
-      its attributes (:data:`uph.sim.simulate.RUDDER_EFFORT_ATTRS`), and they are read from there while the
-      Dataset spans the run: a sliding-mode law's rudder chatters at the tick rate, which
+      its attributes (:data:`uph.sim.simulate.RUDDER_EFFORT_ATTRS`), read from there
+      while the Dataset spans the run: a sliding-mode law's rudder chatters at the tick rate, which
       the logged samples alias (docs/model.md Sec. 8). Otherwise (any other Dataset, or a
       time slice of a run) from the samples: the total variation of ``delta`` [deg] and the
       RMS of the rate over the run [deg/s].
