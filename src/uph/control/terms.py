@@ -7,6 +7,8 @@ import math
 
 from uph.jit import kernel
 
+LN_2 = math.log(2.0)
+
 
 @kernel
 def sig(x: float, a: float) -> float:
@@ -171,12 +173,18 @@ def predefined_time_term(s: float, p: float, T_c: float, gamma: float,
     scale : float, optional
         :func:`predefined_time_scale` of ``gamma`` precomputed (computed here if omitted).
     """
-    v = 0.5 * s * s
+    if s == 0.0:
+        return 0.0
     if scale is None:
         k = predefined_time_scale(gamma)
     else:
         k = scale
-    return math.exp(min(v**p, 700.0)) * sig(s, gamma) / (k * p * T_c)
+    # One logarithm serves both powers: ln V = 2 ln|s| - ln 2, and exp(V^p) |s|^gamma is
+    # exp(V^p + gamma ln|s|), the clip of V^p at 700 (against overflow) as before: three
+    # transcendental calls where two pow and an exp took five (a tenth of a physical step).
+    ln_s = math.log(abs(s))
+    v_p = math.exp(p * (2.0 * ln_s - LN_2))
+    return math.copysign(math.exp(min(v_p, 700.0) + gamma * ln_s), s) / (k * p * T_c)
 
 
 @kernel

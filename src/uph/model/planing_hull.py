@@ -49,6 +49,12 @@ domain (the run is flagged, the force is taken at TAU_MIN)."""
 TAU_VALID = (2.0 * DEG, 15.0 * DEG)
 """Savitsky's (1964) stated range of the lift equation in trim [rad]."""
 
+INV_DEG = 1.0 / DEG
+"""Degrees per radian."""
+
+INV_LN10 = 1.0 / math.log(10.0)
+"""1 / ln 10: log10(x) as ln(x) / ln 10 (glibc's log is about twice as fast as its log10)."""
+
 REF_SPEED = 10.0 * KNOT
 """Speed of the plant's reference attitude [m/s]: the paper's lowest commanded speed."""
 
@@ -85,9 +91,10 @@ class HullData(NamedTuple):
     buoy: float = 0.0
     a33_wet: float = 0.0
     sin_b: float = 0.0
+    inv_2b: float = 0.0
     """Derived (filled by :func:`hull_data`): tan(beta), cos(beta), beta [deg],
-    x_s tau = b tan(beta) / (2 (1 + z_max)), 0.0055 rho g b^3 / 2, rho K (b tan(beta)/2)^2
-    and sin(beta)."""
+    x_s tau = b tan(beta) / (2 (1 + z_max)), 0.0055 rho g b^3 / 2, rho K (b tan(beta)/2)^2,
+    sin(beta) and 1 / (2 b)."""
 
 
 def zmax_ratio(beta: float) -> float:
@@ -164,7 +171,7 @@ def hull_data(weight: float, b: float, beta: float, lcg: float, vcg: float, *, m
                     nu=nu, g=g, z_max=z_max, K=K, tan_b=tan_b, cos_b=math.cos(beta),
                     beta_deg=beta / DEG, xs_tau=0.5 * b * tan_b / (1.0 + z_max),
                     buoy=0.0055 * 0.5 * rho * g * b**3, a33_wet=rho * K * (0.5 * b * tan_b) ** 2,
-                    sin_b=math.sin(beta))
+                    sin_b=math.sin(beta), inv_2b=0.5 / b)
 
 
 def hull_data_from(p: Params) -> HullData:
@@ -224,7 +231,8 @@ def planing_hydro(z_wl: float, tau: float, U: float, U_d: float,
     force [N], its centre of pressure l_p [m forward of the transom], (B_33, B_53, a_33)
     of :func:`damping_parts` at speed ``U_d`` and (A_33, A_35, A_55) of :func:`added_mass`.
     Transcendental functions are shared: tau^1.1 serves lift, mean bottom velocity and
-    lift slope (tau^0.1 = tau^1.1 / tau), and C_L0(inf)^-0.4 = C_L0(inf)^0.6 / C_L0(inf).
+    lift slope (tau^0.1 = tau^1.1 / tau), and C_L0(inf)^-0.4 serves the slope and, times
+    C_L0(inf), the lift's C_L0(inf)^0.6.
     A wetted keel longer than the hull (bow immersed) is evaluated on the prismatic hull
     extended forward (its growing lift stands in for the forebody's buoyancy; holding L_K
     at the hull length removes the restoring force and the hull sinks); runs that get
@@ -273,36 +281,42 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
     h : HullData
         Hull data (:func:`hull_data_from`).
     """
+    # Reciprocals of what is known early (trim, speed) are taken off the dependent chain of
+    # the lift's powers, which sets the time of a step (docs/model.md Sec. 9, "Speed").
+    inv_tau = 1.0 / tau
+    inv_c = 1.0 / cos_t
     L_K = h.lcg + (h.vcg * cos_t - z_wl) / sin_t
     if L_K <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    x_s = h.xs_tau / tau
+    x_s = h.xs_tau * inv_tau
     L_C = L_K - x_s
     if L_C < 0.0:
         L_C = 0.0
-    lam = (L_K + L_C) / (2.0 * h.b)
+    lam = (L_K + L_C) * h.inv_2b
     if U < 0.0:
         U = 0.0
     b2 = h.b * h.b
-    tau_deg = tau / DEG
+    tau_deg = tau * INV_DEG
     t11 = math.exp(1.1 * math.log(tau_deg))
     sq = math.sqrt(lam)
     c0 = 0.012 * sq * t11  # C_L0 at infinite Froude number
-    c0_06 = math.exp(0.6 * math.log(c0))
+    c0_m04 = math.exp(-0.4 * math.log(c0))  # C_L0(inf)^-0.4; its ^0.6 is c0 times it
+    c0_06 = c0 * c0_m04
     # C_L0 q b^2 with the 1/C_v^2 term written as buoyancy (finite at rest)
     q = 0.5 * h.rho * U * U
-    lift0 = c0 * q * b2 + t11 * lam * lam * sq * h.buoy
     if q > 0.0:
-        cl0 = lift0 / (q * b2)
-        lift = (cl0 - 0.0065 * h.beta_deg * math.exp(0.6 * math.log(cl0))) * q * b2
+        qb2 = q * b2
+        cl0 = c0 + t11 * lam * lam * sq * (h.buoy / qb2)
+        lift = (cl0 - 0.0065 * h.beta_deg * math.exp(0.6 * math.log(cl0))) * qb2
     else:  # at rest C_L0 -> inf and the deadrise term vanishes relative to it
-        lift = lift0
+        lift = t11 * lam * lam * sq * h.buoy
     if lift < 0.0:
         lift = 0.0
     cv2 = U * U / (h.g * h.b)
-    l_p = lam * h.b * (0.75 - 1.0 / (5.21 * cv2 / (lam * lam) + 2.39))
-    normal = lift / cos_t
-    drag = lift * sin_t / cos_t
+    lam2 = lam * lam
+    l_p = lam * h.b * (0.75 - lam2 / (5.21 * cv2 + 2.39 * lam2))
+    normal = lift * inv_c
+    drag = normal * sin_t
     vert = lift
     moment = -normal * (h.lcg - l_p)
     if U > 0.0:  # friction on the wetted bottom
@@ -313,12 +327,12 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
         # to reuse tau^1.1 (a test checks the two agree)
         # (the root's argument turns negative only far outside the formulas' range, at large
         # trims on a short wetted length, e.g. a boat thrown up by a wave: 0 there)
-        vm2 = 1.0 - (c0 - 0.0065 * h.beta_deg * c0_06) / (lam * cos_t)
+        vm2 = 1.0 - (c0 - 0.0065 * h.beta_deg * c0_06) * (inv_c / lam)
         v_m = U * math.sqrt(max(vm2, 0.0))
         rn = v_m * lam * h.b / h.nu
         if rn < 1.0e4:
             rn = 1.0e4
-        c_f = 0.075 / (math.log10(rn) - 2.0) ** 2
+        c_f = 0.075 / (math.log(rn) * INV_LN10 - 2.0) ** 2
         r_f = 0.5 * h.rho * c_f * (s1 + s2) * v_m * v_m
         l_f = (h.b / 4.0 * h.tan_b * s2 + h.b / 6.0 * h.tan_b * s1) / (s1 + s2)
         drag += r_f * cos_t
@@ -330,8 +344,8 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
     else:
         d = (1.0 + h.z_max) * tau * L_K
         a33 = h.rho * d * d * h.K
-    dcl0 = 1.1 * c0 / tau_deg / DEG
-    b33 = 0.5 * h.rho * U_d * b2 * dcl0 * (1.0 - 0.0039 * h.beta_deg * c0_06 / c0)
+    dcl0 = 1.1 * c0 * inv_tau
+    b33 = 0.5 * h.rho * U_d * b2 * dcl0 * (1.0 - 0.0039 * h.beta_deg * c0_m04)
     m33, m35, m55 = added_mass_of_lengths(L_K, L_C, x_s, tau, h)
     return (drag, vert, moment, normal, l_p, b33, b33 * (0.75 * lam * h.b - h.lcg), a33,
             m33, m35, m55)
