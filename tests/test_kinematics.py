@@ -108,3 +108,19 @@ def test_forward_speed_at_heading_moves_north_east():
     eta = np.array([0.0, 0.0, 0.0, 0.0, 0.0, math.pi / 2])
     nu = np.array([3.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     np.testing.assert_allclose((kinematics(eta) @ nu)[:3], [0.0, 3.0, 0.0], atol=1e-12)
+
+
+@FAST
+@given(st.floats(-7.0, 7.0), st.floats(-0.03, 0.03))
+def test_sincos_near_is_libm_to_two_ulp(a0, e):
+    """sin and cos of a0 + e from those of a0 (the RK4 stages' trigonometry): within 2 ulp
+    of 1 of libm's, by the series up to SINCOS_NEAR and by libm beyond."""
+    from uph.model.kinematics import SINCOS_NEAR, sincos_near
+
+    a = a0 + e
+    s, c = sincos_near(a, a0, math.sin(a0), math.cos(a0))
+    assert abs(s - math.sin(a)) <= 4.5e-16
+    assert abs(c - math.cos(a)) <= 4.5e-16
+    assert sincos_near(a0, a0, math.sin(a0), math.cos(a0)) == (math.sin(a0), math.cos(a0))
+    if abs(a - a0) > SINCOS_NEAR:
+        assert (s, c) == (math.sin(a), math.cos(a))

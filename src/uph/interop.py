@@ -95,7 +95,7 @@ class _Plant:
         if limit:
             thrust = min(max(float(thrust), pc.thrust_min), pc.thrust_max)
         derivative_into(np.ascontiguousarray(x, dtype=float), 0.0, thrust, float(rudder_cmd),
-                        self.disturbance, self.env, pc, self.hull, self.work, out)
+                        self.disturbance, self.env, pc, self.hull, None, self.work, out)
         return out
 
 

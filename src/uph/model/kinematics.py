@@ -123,6 +123,39 @@ def eta_dot_trig(cf: float, sf: float, ct: float, st: float, cp: float, sp: floa
     out[5] = (sf * q + cf * r) / ct
 
 
+SINCOS_NEAR = 0.02
+"""Largest angle step [rad] :func:`sincos_near` takes by its series (libm beyond)."""
+_S3, _S5, _S7 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0
+_C2, _C4, _C6, _C8 = -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0
+
+
+@kernel(inline="always")
+def sincos_near(a: float, a0: float, s0: float, c0: float) -> tuple[float, float]:
+    """(sin a, cos a) from s0 = sin a0 and c0 = cos a0 of a nearby angle (an RK4 stage from
+    its step's start): sin(a0 + e) = s0 cos e + c0 sin e, cos(a0 + e) = c0 cos e - s0 sin e
+    with the Taylor series of sin e through e^7 and of cos e through e^8, whose truncation is
+    below 1e-20 for |e| <= :data:`SINCOS_NEAR`, so the result is as accurate as libm's
+    (1-2 ulp); a larger step calls libm. A few multiply-adds instead of a sincos call: the
+    planing hull's step takes 4 sincos instead of 16.
+
+    Parameters
+    ----------
+    a : float
+        Angle [rad].
+    a0 : float
+        Nearby angle [rad].
+    s0, c0 : float
+        sin(a0), cos(a0).
+    """
+    e = a - a0
+    if abs(e) > SINCOS_NEAR:
+        return math.sin(a), math.cos(a)
+    e2 = e * e
+    se = e * (1.0 + e2 * (_S3 + e2 * (_S5 + e2 * _S7)))
+    ce = 1.0 + e2 * (_C2 + e2 * (_C4 + e2 * (_C6 + e2 * _C8)))
+    return s0 * ce + c0 * se, c0 * ce - s0 * se
+
+
 @kernel
 def heading_rate(phi: float, theta: float, q: float, r: float) -> float:
     """psi_dot = (q sin phi + r cos phi) / cos theta, the third row of J2 (eq 1, E-A7).

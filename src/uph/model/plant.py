@@ -435,7 +435,8 @@ def _planing_force_waves(x: np.ndarray, t: float, thrust: float, disturbance: fl
 
 @kernel(inline="always")
 def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
-                  env: np.ndarray, pc: PlantConstants, hd: HullData, out: np.ndarray) -> None:
+                  env: np.ndarray, pc: PlantConstants, hd: HullData,
+                  trig: tuple[float, ...] | None, out: np.ndarray) -> None:
     """Write tau of MODEL_SAVITSKY into out[:6]: planing hydrodynamics, gravity, thrust.
 
     - Savitsky lift, friction and moment (:func:`uph.model.planing_hull.hull_forces_full`) at
@@ -474,13 +475,21 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
     pc : PlantConstants
     hd : HullData
         The planing hull (``pc.hd``).
+    trig : tuple of 8 floats, or None
+        cos, sin of roll, pitch, rudder angle and yaw at ``x`` (:func:`derivative_into`), or
+        None to compute them here.
     out : ndarray, shape (>= 13,)
         tau (6), the heave-pitch added mass (3) and cos/sin of roll and pitch (4).
     """
     u, v, w, q, r = x[6], x[7], x[8], x[10], x[11]
-    phi, theta = x[3], x[4]
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
+    theta = x[4]
+    delta = x[DELTA]
+    if trig is None:
+        cf, sf = math.cos(x[3]), math.sin(x[3])
+        ct, st = math.cos(theta), math.sin(theta)
+        cd, sd = math.cos(delta), math.sin(delta)
+    else:
+        cf, sf, ct, st, cd, sd = trig[0], trig[1], trig[2], trig[3], trig[4], trig[5]
     tau = pc.tau_ref + theta
     z_wl = pc.z_ref - x[2]
     U = ct * u + st * w  # forward speed over the calm water, in the heading plane
@@ -504,8 +513,6 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
     bx = ct * fx - st * fz
     bz1 = st * fx + ct * fz
     # thrust in the body frame at its point
-    delta = x[DELTA]
-    cd, sd = math.cos(delta), math.sin(delta)
     tx = thrust * pc.thrust_dir[0] * cd
     ty = -thrust * pc.thrust_dir[0] * sd
     tz = -thrust * pc.thrust_dir[1]
@@ -537,7 +544,8 @@ def planing_force(x: np.ndarray, t: float, thrust: float, disturbance: float,
 @kernel(inline="always")  # into rk4_step: its four stage views then need no reference counts
 def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
                     disturbance: float, env: np.ndarray, pc: PlantConstants,
-                    hull: HullData | None, work: np.ndarray, out: np.ndarray) -> None:
+                    hull: HullData | None, trig: tuple[float, ...] | None, work: np.ndarray,
+                    out: np.ndarray) -> None:
     """Write x_dot into ``out`` (13,), using ``work`` (>= 18,) as scratch; no allocation.
 
     (MODEL_SAVITSKY uses work[0:13]: tau, the heave-pitch added mass, roll/pitch trig.)
@@ -571,6 +579,10 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
         completions (:func:`plant_hull` says which). The model is chosen by this argument's
         type, so numba compiles each model without the other's code: a runtime branch on
         ``pc.model`` here made the paper model 45 % slower (docs/architecture.md).
+    trig : tuple of 8 floats, or None
+        (cos, sin) of roll, pitch, rudder angle and yaw at ``x``, as the RK4 stages have
+        them (:func:`uph.model.kinematics.sincos_near`), for MODEL_SAVITSKY; None computes
+        them (the paper model always does).
     work : ndarray, shape (>= 18,)
         Scratch.
     out : ndarray, shape (13,)
@@ -592,7 +604,7 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
         if waves:  # out of line: the calm path stays compact
             _planing_force_waves(x, t, thrust, disturbance, env, pc, hull, work)
         else:  # tau, added mass, trig
-            planing_force(x, t, thrust, disturbance, env, pc, hull, work)
+            planing_force(x, t, thrust, disturbance, env, pc, hull, trig, work)
         m33 = pc.m + work[6]
         m35 = work[7]
         m55 = pc.I_O[1][1] + work[8]
@@ -625,7 +637,11 @@ def derivative_into(x: np.ndarray, t: float, thrust: float, rudder_cmd: float,
         det = m33 * m55 - m35 * m35
         out[8] = (m55 * tau[2] - m35 * tau[4]) / det
         out[10] = (m33 * tau[4] - m35 * tau[2]) / det
-        eta_dot_trig(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]), nu, out)
+        if trig is None:
+            cp, sp = math.cos(eta[5]), math.sin(eta[5])
+        else:
+            cp, sp = trig[6], trig[7]
+        eta_dot_trig(cf, sf, ct, st, cp, sp, nu, out)
     else:
         eta_dot(eta, nu, out)
     if env is not None:
@@ -697,7 +713,7 @@ def derivative(t: float, x: np.ndarray, inputs: tuple[float, float], disturbance
     out = np.zeros(N_STATE)
     e = calm_environment() if env is None else np.ascontiguousarray(env, dtype=float)
     derivative_into(np.asarray(x, dtype=float), float(t), thrust, float(inputs[1]),
-                    float(disturbance), e, pc, plant_hull(pc), np.zeros(18), out)
+                    float(disturbance), e, pc, plant_hull(pc), None, np.zeros(18), out)
     return out
 
 

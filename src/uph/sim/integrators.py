@@ -2,16 +2,23 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from uph.jit import kernel
+from uph.model.kinematics import sincos_near
 from uph.model.planing_hull import HullData
 from uph.model.plant import (
+    DELTA,
     MODEL_SAVITSKY,
     PlantConstants,
     calm_environment,
     derivative_into,
 )
+
+NO_TRIG = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+"""The trig argument of the paper model's stages (unread: it takes its own)."""
 
 
 @kernel
@@ -63,10 +70,24 @@ def _rk4(x: np.ndarray, t: float, dt: float, thrust: float, rudder_cmd: float,
     for i in range(n):
         xs[i] = x[i]
     th = t + 0.5 * dt
+    if hull is not None:  # sin, cos of roll, pitch, rudder angle, yaw at the step's start:
+        # the stages take theirs from these (sincos_near), 4 libm calls a step instead of 16
+        s_f, c_f = math.sin(x[3]), math.cos(x[3])
+        s_t, c_t = math.sin(x[4]), math.cos(x[4])
+        s_d, c_d = math.sin(x[DELTA]), math.cos(x[DELTA])
+        s_p, c_p = math.sin(x[5]), math.cos(x[5])
     for s in range(4):
         ts = t if s == 0 else (th if s < 3 else t + dt)
         k = scratch[s]
-        derivative_into(xs[:n], ts, thrust, rudder_cmd, disturbance, env, pc, hull, work, k)
+        trig = NO_TRIG  # the paper model computes its own
+        if hull is not None:
+            sf, cf = sincos_near(xs[3], x[3], s_f, c_f)
+            st, ct = sincos_near(xs[4], x[4], s_t, c_t)
+            sd, cd = sincos_near(xs[DELTA], x[DELTA], s_d, c_d)
+            sp, cp = sincos_near(xs[5], x[5], s_p, c_p)
+            trig = (cf, sf, ct, st, cd, sd, cp, sp)
+        derivative_into(xs[:n], ts, thrust, rudder_cmd, disturbance, env, pc, hull, trig,
+                        work, k)
         if s < 3:
             c = dt if s == 2 else 0.5 * dt
             for i in range(n):
