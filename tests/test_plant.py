@@ -352,7 +352,9 @@ def test_unstable_configuration_reaches_a_bounded_limit_cycle():
     # heave stiffness is half the equilibrium's (below) - a softening nonlinearity, whose
     # oscillation slows as its amplitude grows. Measured 0.796 of the linear frequency here
     # (1.83 vs 2.30 Hz), 0.78-0.82 over LCG 0.40-0.43 m and speed holds: at the edge of the
-    # issue's +-20 % band, not inside it
+    # issue's +-20 % band, not inside it. The halving is openplaning's lambda with L_C
+    # clipped at 0, the oracle's form; a dry-chine lambda from the wetted area gives 1.02
+    # but fails the oracle at 15 and 20 kn (docs/model.md Sec. 9)
     f = _dominant_frequency(t[t > 15], trim[t > 15])
     assert 0.75 * freq < f < 0.85 * freq
     h = hull_data_from(AFT)
