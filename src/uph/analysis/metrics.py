@@ -303,6 +303,11 @@ def _rudder_from_loop(attrs: dict, t: FloatArray) -> dict[str, float] | None:
     span = json.loads(str(attrs["rudder_effort_interval_s"]))
     if t.size == 0 or abs(float(t[0]) - span[0]) > 1e-9 or abs(float(t[-1]) - span[1]) > 1e-9:
         return None
+    return _rudder_of_attrs(attrs)
+
+
+def _rudder_of_attrs(attrs: dict) -> dict[str, float]:
+    """The RunMetrics rudder fields [deg, deg/s] of the loop's run attributes."""
     a, r, tv, q = (float(attrs[k]) for k in RUDDER_EFFORT_ATTRS)
     return {"rudder_max_abs_deg": a / DEG, "rudder_max_rate_deg_s": r / DEG,
             "rudder_total_variation_deg": tv / DEG, "rudder_rms_rate_deg_s": q / DEG}
@@ -568,10 +573,6 @@ def metrics_from_summary(summary: dict[str, Any]) -> dict[str, Any]:
         surge_itae_kn_s=acc["itae_surge"] / KNOT,
         surge_max_abs_error_kn=acc["max_abs_surge"] / KNOT,
         surge_settling_time_s=surge_settling, surge_settling_times_s=tuple(per_step),
-        rudder_max_abs_deg=acc["max_abs_delta"] / DEG,
-        rudder_max_rate_deg_s=acc["max_abs_delta_rate"] / DEG,
-        rudder_total_variation_deg=acc["tv_delta"] / DEG,
-        rudder_rms_rate_deg_s=(math.sqrt(acc["sq_delta_rate"] / float(attrs["duration_s"]))
-                               if float(attrs["duration_s"]) > 0.0 else 0.0) / DEG,
+        **_rudder_of_attrs(attrs),
         thrust_max_abs_n=acc["max_abs_thrust"], max_abs_error_over_rho=acc["max_abs_over_rho"],
     ).rounded(SIGNIFICANT_DIGITS).to_dict()

@@ -75,7 +75,8 @@ FIELDS: tuple[MetricField, ...] = (
        "rudder effort: total variation, sum of |delta_k+1 - delta_k| over the integration "
        "steps"),
     _f("rudder", "rms_rate_deg_s", "deg/s",
-       "rudder effort: RMS of d delta / dt over the run (trapezoid)"),
+       "rudder effort: RMS of d delta / dt over the run (at the integration step; trapezoid "
+       "over the samples of a Dataset the simulator did not make)"),
     _f("thrust", "max_abs_n", "N", "max |thrust|", "thrust_max_abs_n"),
     _f("prescribed_bound", "max_abs_error_over_rho", "1",
        "max |e_psi| / rho of the prescribed funnel (eq 20)", "max_abs_error_over_rho"),
