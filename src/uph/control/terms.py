@@ -181,7 +181,8 @@ def predefined_time_term(s: float, p: float, T_c: float, gamma: float,
         k = scale
     # One logarithm serves both powers: ln V = 2 ln|s| - ln 2, and exp(V^p) |s|^gamma is
     # exp(V^p + gamma ln|s|), the clip of V^p at 700 (against overflow) as before: three
-    # transcendental calls where two pow and an exp took five (a tenth of a physical step).
+    # transcendental calls where two pow and an exp took five (the two terms of a P&PTSMC_2nd
+    # tick had cost about 7 % of a step on the planing hull).
     ln_s = math.log(abs(s))
     v_p = math.exp(p * (2.0 * ln_s - LN_2))
     return math.copysign(math.exp(min(v_p, 700.0) + gamma * ln_s), s) / (k * p * T_c)
