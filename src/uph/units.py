@@ -14,6 +14,10 @@ KNOT = 1852.0 / 3600.0
 DEG = math.pi / 180.0
 """One degree in radians."""
 
+PER_RAD_DEG = 1.0 / DEG
+"""Degrees in one radian (for formulas written in degrees, e.g. Savitsky's tau^1.1: a
+multiplication where x / DEG is a division)."""
+
 G = 9.81
 """Gravitational acceleration [m/s^2], as used by the paper's notes (Delta = m g)."""
 

@@ -31,7 +31,7 @@ import numpy as np
 from uph.errors import ParameterError
 from uph.jit import kernel
 from uph.params.sets import Params
-from uph.units import DEG, KNOT
+from uph.units import DEG, KNOT, PER_RAD_DEG
 
 NU_WATER = 1.19e-6
 """Kinematic viscosity of sea water at about 15 deg C [m^2/s] (ITTC 2011 fresh/sea-water
@@ -48,9 +48,6 @@ domain (the run is flagged, the force is taken at TAU_MIN)."""
 
 TAU_VALID = (2.0 * DEG, 15.0 * DEG)
 """Savitsky's (1964) stated range of the lift equation in trim [rad]."""
-
-INV_DEG = 1.0 / DEG
-"""Degrees per radian."""
 
 INV_LN10 = 1.0 / math.log(10.0)
 """1 / ln 10: log10(x) as ln(x) / ln 10 (glibc's log is about twice as fast as its log10)."""
@@ -296,7 +293,7 @@ def planing_hydro_sc(z_wl: float, tau: float, sin_t: float, cos_t: float, U: flo
     if U < 0.0:
         U = 0.0
     b2 = h.b * h.b
-    tau_deg = tau * INV_DEG
+    tau_deg = tau * PER_RAD_DEG
     t11 = math.exp(1.1 * math.log(tau_deg))
     sq = math.sqrt(lam)
     c0 = 0.012 * sq * t11  # C_L0 at infinite Froude number
